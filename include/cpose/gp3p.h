@@ -1,0 +1,48 @@
+/* cpose/gp3p.h - minimal generalized absolute pose (3 points, 3 Plücker lines) and central P3P.
+ *
+ * Solves  (R p_i + t) x d_i = m_i  (point i lies on line i), i = 1..3,
+ * by the homography method of P. Miraldo and H. Araujo, "Direct Solution to the Minimal
+ * Generalized Pose" (plane homography, three quadrics, polynomial eigenvalue problem,
+ * homography decomposition).
+ *
+ * Layout: every 3x3 input array holds item i in row i (points_world[3*i + k]).
+ * Lines are Plücker (d, m) with m = x × d for any point x on the line (camera frame).
+ * A returned pose maps world to camera: p_cam = R p_world + t.
+ * Return: number of poses written (0..8, 0..4 for P3P), or a negative cpose_status:
+ *   CPOSE_ERR_INVALID_ARG  NULL pointer or unknown flag bits
+ *   CPOSE_ERR_NONFINITE    NaN/Inf anywhere in the input
+ *   CPOSE_ERR_DEGENERATE   coincident or collinear points, zero or parallel directions,
+ *                          lines that do not satisfy d·m = 0 to rounding
+ * Every returned pose satisfies the three incidences to a tolerance relative to the data scale.
+ */
+#ifndef CPOSE_GP3P_H
+#define CPOSE_GP3P_H
+
+#include "types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+    CPOSE_FRONT_ONLY = 1u,   /* keep only poses with every point in front along its ray: d_i·(p_i^c - o_i) > 0 */
+    CPOSE_GP3P_PEP14 = 2u,   /* root finding by the paper's 14x14 polynomial eigenvalue problem */
+    CPOSE_GP3P_OCTIC = 4u    /* root finding by the degree-8 univariate polynomial (fast path) */
+};
+
+int cpose_gp3p(const double points_world[9], const double line_dirs[9],
+               const double line_moments[9], cpose_pose poses[8]);
+
+/* Rays given as origin + direction (directions need not be unit). flags: CPOSE_FRONT_ONLY,
+ * and at most one of CPOSE_GP3P_PEP14 / CPOSE_GP3P_OCTIC (neither: the library default). */
+int cpose_gp3p_rays(const double points_world[9], const double ray_origins[9],
+                    const double ray_dirs[9], unsigned flags, cpose_pose poses[8]);
+
+/* Central case: bearings through the camera centre (need not be unit). Only poses with all
+ * three points in front of the camera are returned (at most 4). */
+int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose poses[4]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* CPOSE_GP3P_H */

@@ -1,0 +1,46 @@
+/* cpose/sdp.h - global minimum of the algebraic error over the essential manifold by a convex LMI.
+ *
+ * Minimises eta = y^T P y over R = Omega(r), |r| = |t| = 1, y = q(r) (x) t in R^30, through the
+ * square matricial representation relaxation of G. Chesi, "Estimation of the camera pose from image
+ * point correspondences through the essential matrix and convex optimization" (Section III, eq. 34),
+ * and returns a rigorous lower bound (certificate) with the estimate.
+ */
+#ifndef CPOSE_SDP_H
+#define CPOSE_SDP_H
+
+#include "types.h"
+#include "relpose.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum {
+    CPOSE_SDP_PATH_FAST = 1,   /* structure-aware certificate around the polished local optimum */
+    CPOSE_SDP_PATH_FULL = 2    /* full first-order SDP */
+};
+
+typedef struct {
+    double gap_tol;        /* certified when relative gap <= gap_tol; <= 0: 1e-6 */
+    int max_iterations;    /* cap for the SDP iterations; <= 0: default */
+    int full_sdp;          /* nonzero: skip the fast path */
+    int use_lapacke;       /* nonzero: LAPACKE eigen backend (CPOSE_ERR_NOT_SUPPORTED if not built) */
+} cpose_sdp_options;
+
+typedef struct {
+    double lower_bound;    /* s_cert: rigorous lower bound on min eta */
+    double gap;            /* (eta(R,t) - s_cert) / eta(R,t) */
+    int certified;         /* gap <= gap_tol */
+    int iterations;
+    int path;              /* CPOSE_SDP_PATH_* that produced the answer */
+    double primal_residual;
+    double dual_residual;
+} cpose_sdp_report;
+
+int cpose_relpose_sdp(const double *x1, const double *x2, size_t n,
+                      const cpose_sdp_options *opt, cpose_relpose_result *res, cpose_sdp_report *rep);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* CPOSE_SDP_H */

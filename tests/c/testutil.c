@@ -1,0 +1,115 @@
+#include "testutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+static uint64_t splitmix64(uint64_t *x)
+{
+    uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+void tu_seed(tu_rng *g, uint64_t seed)
+{
+    for (int i = 0; i < 4; ++i) g->s[i] = splitmix64(&seed);
+}
+
+static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+uint64_t tu_next(tu_rng *g)
+{
+    uint64_t *s = g->s;
+    uint64_t result = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
+    s[2] ^= s[0]; s[3] ^= s[1]; s[1] ^= s[2]; s[0] ^= s[3];
+    s[2] ^= t; s[3] = rotl(s[3], 45);
+    return result;
+}
+
+double tu_uniform(tu_rng *g) { return (double)(tu_next(g) >> 11) * 0x1.0p-53; }
+double tu_range(tu_rng *g, double lo, double hi) { return lo + (hi - lo) * tu_uniform(g); }
+
+double tu_normal(tu_rng *g)
+{
+    double u1 = tu_uniform(g), u2 = tu_uniform(g);
+    if (u1 < 1e-300) u1 = 1e-300;
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
+void tu_unit3(tu_rng *g, double v[3])
+{
+    double n;
+    do {
+        for (int i = 0; i < 3; ++i) v[i] = tu_normal(g);
+        n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    } while (n < 1e-8);
+    for (int i = 0; i < 3; ++i) v[i] /= n;
+}
+
+static void quat_to_R(const double q[4], double R[9])
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    R[0] = 1 - 2 * (y * y + z * z); R[1] = 2 * (x * y - w * z);     R[2] = 2 * (x * z + w * y);
+    R[3] = 2 * (x * y + w * z);     R[4] = 1 - 2 * (x * x + z * z); R[5] = 2 * (y * z - w * x);
+    R[6] = 2 * (x * z - w * y);     R[7] = 2 * (y * z + w * x);     R[8] = 1 - 2 * (x * x + y * y);
+}
+
+void tu_rotation(tu_rng *g, double R[9])
+{
+    double q[4], n = 0;
+    for (int i = 0; i < 4; ++i) { q[i] = tu_normal(g); n += q[i] * q[i]; }
+    n = sqrt(n);
+    for (int i = 0; i < 4; ++i) q[i] /= n;
+    quat_to_R(q, R);
+}
+
+void tu_rotation_angle(tu_rng *g, double angle, double R[9])
+{
+    double a[3], q[4];
+    tu_unit3(g, a);
+    q[0] = cos(angle / 2);
+    for (int i = 0; i < 3; ++i) q[i + 1] = sin(angle / 2) * a[i];
+    quat_to_R(q, R);
+}
+
+double tu_max_abs_diff(const double *a, const double *b, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; ++i) {
+        double d = fabs(a[i] - b[i]);
+        if (d > m || d != d) m = d;
+    }
+    return m;
+}
+
+double tu_norm(const double *a, int n)
+{
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += a[i] * a[i];
+    return sqrt(s);
+}
+
+void tu_worst_update(tu_worst *w, double err)
+{
+    if (err > w->worst || err != err) w->worst = err;
+    w->count++;
+}
+
+void tu_worst_report(const tu_worst *w)
+{
+    printf("worst %-48s %.3e over %ld cases\n", w->name, w->worst, w->count);
+    fflush(stdout);
+}
+
+int tu_run_suite(Suite *s)
+{
+    SRunner *sr = srunner_create(s);
+    /* No fork: the sanitizer and valgrind runs see one process, and worst-error lines print in order. */
+    srunner_set_fork_status(sr, CK_NOFORK);
+    srunner_run_all(sr, CK_NORMAL);
+    int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

@@ -1,0 +1,31 @@
+/* Shared helpers for the Check suites: a seeded PRNG, random geometry, error reporting. */
+#ifndef CPOSE_TESTUTIL_H
+#define CPOSE_TESTUTIL_H
+
+#include <stdint.h>
+#include <check.h>
+#include <cpose/cpose.h>
+
+/* xoshiro256** seeded by splitmix64: deterministic across platforms. */
+typedef struct { uint64_t s[4]; } tu_rng;
+void tu_seed(tu_rng *g, uint64_t seed);
+uint64_t tu_next(tu_rng *g);
+double tu_uniform(tu_rng *g);                 /* [0, 1) */
+double tu_range(tu_rng *g, double lo, double hi);
+double tu_normal(tu_rng *g);
+void tu_unit3(tu_rng *g, double v[3]);
+void tu_rotation(tu_rng *g, double R[9]);     /* uniform on SO(3) */
+void tu_rotation_angle(tu_rng *g, double angle, double R[9]); /* random axis, given angle */
+
+double tu_max_abs_diff(const double *a, const double *b, int n);
+double tu_norm(const double *a, int n);
+
+/* Track and print the worst error of a named quantity (printed once by tu_report). */
+typedef struct { const char *name; double worst; long count; } tu_worst;
+void tu_worst_update(tu_worst *w, double err);
+void tu_worst_report(const tu_worst *w);
+
+/* Run a suite and return the process exit code (0 when all tests pass). */
+int tu_run_suite(Suite *s);
+
+#endif

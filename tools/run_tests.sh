@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The whole test suite: installs what it needs (tools/setup_env.sh), builds with the LAPACKE oracle
+# and the Python binding, and runs every Check suite and pytest through ctest.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+tools/setup_env.sh test
+JOBS="$(nproc 2>/dev/null || echo 2)"
+
+echo "== release build + ctest (Check suites, pytest, install consumer, symbol check, codegen)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCPOSE_WITH_LAPACKE=ON -DCPOSE_BUILD_PYTHON=ON \
+      -DCPOSE_PYTHON="$ROOT/.venv/bin/python" >/dev/null
+cmake --build build -j "$JOBS" >/dev/null
+ctest --test-dir build --output-on-failure -j "$JOBS"
