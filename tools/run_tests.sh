@@ -12,3 +12,9 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCPOSE_WITH_LAPACKE=ON -DCPOSE_B
       -DCPOSE_PYTHON="$ROOT/.venv/bin/python" >/dev/null
 cmake --build build -j "$JOBS" >/dev/null
 ctest --test-dir build --output-on-failure -j "$JOBS"
+
+echo "== per-suite counts (from build/Testing/Temporary/LastTest.log)"
+log=build/Testing/Temporary/LastTest.log
+awk '/^[0-9]+\/[0-9]+ Testing: /{name=$3} /^[0-9]+%: Checks: /{print "  check  " name ": " $0} /^(=+ )?[0-9]+ passed/{print "  pytest " name ": " $0}' "$log"
+worst=$(grep -c '^worst ' "$log" || true)
+echo "  ($worst worst-error lines in the log; grep '^worst ' $log)"
