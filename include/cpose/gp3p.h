@@ -38,6 +38,12 @@ int cpose_gp3p(const double points_world[9], const double line_dirs[9],
 int cpose_gp3p_rays(const double points_world[9], const double ray_origins[9],
                     const double ray_dirs[9], unsigned flags, cpose_pose poses[8]);
 
+/* Batch of n independent gP3P problems (arrays of n consecutive 3x3 blocks, layout as cpose_gp3p):
+ * poses[8*i ..] and counts[i] receive the result of cpose_gp3p on problem i (a count, or a negative
+ * status for that problem). Returns CPOSE_OK, or CPOSE_ERR_INVALID_ARG for NULL arrays. */
+int cpose_gp3p_batch(const double *points_world, const double *line_dirs, const double *line_moments,
+                     size_t n, cpose_pose *poses, int *counts);
+
 /* Central case: bearings through the camera centre (need not be unit). Only poses with all
  * three points in front of the camera are returned (at most 4). */
 int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose poses[4]);

@@ -24,16 +24,43 @@ typedef struct {
 } cpose_homography_motion;
 
 /* DLT with Hartley normalisation, n >= 4 (least squares for n > 4). H is scaled to unit Frobenius norm. */
+/* Details of cpose_homography_dlt: returns CPOSE_OK; the sign of H is chosen so that most pairs have
+ * x2^T H x1 > 0. CPOSE_ERR_TOO_FEW_POINTS (n < 4), CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE (a point
+ * at infinity, x[2] = 0; coincident or collinear points: a 2-D null space or a singular H). */
 int cpose_homography_dlt(const double *x1, const double *x2, size_t n, double H[9]);
 
 /* Four solutions of eq. 6 when x1/x2 are NULL (H taken with the caller's sign, any scale);
  * with points, only those putting the points in front of both cameras, best first. */
+/* Details of cpose_homography_decompose:
+ *  - x1, x2: n x 3 homogeneous points / bearings (a point is "in front" along +x); both NULL = no points
+ *    (n ignored). H is normalised by sigma2(H) > 0 (Proposition 1), so t_over_d refers to H / sigma2.
+ *  - Without points: 4 solutions; out[0], out[1] are the two physically distinct motions with
+ *    normal[2] >= 0, out[2], out[3] the same motions with (-t/d, -n). Any det(H) sign is fine
+ *    (det < 0: the cameras are on opposite sides of the plane).
+ *  - With points: the sign of H is fixed by x2^T H x1 > 0 (majority), then the solutions with every
+ *    point at positive depth in both views are returned (1 or 2, identical ones merged; with noise,
+ *    those with the largest clear majority of points in front), or CPOSE_ERR_NO_SOLUTION.
+ *  - Pure rotation (sigma1 = sigma3 to 16 eps): 1 solution, pure_rotation = 1, t_over_d = normal = 0.
+ *    A negative multiple of a rotation (the mirror configuration: a 2-parameter family of planes) and
+ *    rank(H) < 2 give CPOSE_ERR_DEGENERATE; NaN/Inf give CPOSE_ERR_NONFINITE. */
 int cpose_homography_decompose(const double H[9], const double *x1, const double *x2, size_t n,
                                cpose_homography_motion out[4]);
 
 /* Known plane (pi_bar, pi_0) in source coordinates: points X on it satisfy pi_bar^T X = pi_0,
  * pi_0 != 0 (paper eq. 4: H = R + t pi_bar^T / pi_0). H is metric up to scale and sign.
  * Returns 1 and the unique pose (Theorem 1), or a negative status. */
+/* Details of cpose_homography_decompose_known_plane:
+ *  - plane = (pi_bar[0], pi_bar[1], pi_bar[2], pi_0); pi_bar need not be unit.
+ *  - H ~ lambda (R + t pi_bar^T / pi_0) with any lambda > 0: the result satisfies R X + t = H X / lambda
+ *    for every plane point X (R, t computed directly on the plane: R e = H e / lambda for in-plane
+ *    directions e, no eigen-decomposition). The sign is the caller's: -H is the homography of a
+ *    different valid pose (R Rot(n, pi), mapping every plane point to minus its image), so a caller
+ *    holding H only up to sign decomposes both H and -H and keeps the pose with points in front.
+ *  - An inexact H gives the rotation closest to H on the plane (orthogonal Procrustes, closed form).
+ *  - CPOSE_ERR_DEGENERATE: pi_bar = 0; pi_0 = 0 (plane through the source origin: eq. 4 undefined);
+ *    ||H||_F / lambda > 1e8 (plane nearly through the origin, |t| / |dist| huge: R would keep fewer
+ *    than half the digits; move the origin off the plane); H maps the plane to a line or point.
+ *    CPOSE_ERR_NONFINITE: NaN/Inf in H or plane; CPOSE_ERR_INVALID_ARG: NULL. */
 int cpose_homography_decompose_known_plane(const double H[9], const double plane[4], cpose_pose *out);
 
 #ifdef __cplusplus

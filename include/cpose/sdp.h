@@ -17,7 +17,8 @@ extern "C" {
 
 enum {
     CPOSE_SDP_PATH_FAST = 1,   /* structure-aware certificate around the polished local optimum */
-    CPOSE_SDP_PATH_FULL = 2    /* full first-order SDP */
+    CPOSE_SDP_PATH_FULL = 2,   /* full first-order SDP */
+    CPOSE_SDP_PATH_SEARCH = 3  /* multi-start local search, then the same certificate */
 };
 
 typedef struct {

@@ -14,6 +14,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 # (generator script, generated file), both relative to the repository root.
 GENERATORS = [
+    ("tools/codegen/sdp_codegen.py", "src/sdp/sdp_tables_generated.c"),
+    ("tools/codegen/gp3p_codegen.py", "src/gp3p/gp3p_pep14_generated.c"),
+    ("tools/codegen/octic_codegen.py", "src/gp3p/quadrics_octic_generated.c"),
+    ("tools/codegen/octic_kat_codegen.py", "tests/c/octic_kat_generated.h"),
 ]
 
 

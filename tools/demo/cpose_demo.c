@@ -7,7 +7,8 @@
  * LIN, EMMG and the SDP relaxation, and a chessboard homography decomposition; per problem it prints
  * the estimate, the error against ground truth and the time.
  */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -64,7 +65,7 @@ static double ray_angle(const double *row, const cpose_pose *P)
     cpose_mat3_vec(P->R, row, pc);
     for (int k = 0; k < 3; ++k) v[k] = pc[k] + P->t[k] - row[3 + k];
     double c = cpose_vec3_dot(v, row + 6), nv = cpose_vec3_norm(v), nd = cpose_vec3_norm(row + 6);
-    if (nv == 0 || nd == 0) return M_PI;
+    if (nv == 0 || nd == 0) return 3.141592653589793;
     c /= nv * nd;
     return acos(c > 1 ? 1 : (c < -1 ? -1 : c));
 }
@@ -74,7 +75,7 @@ static int run_gp3p(const char *path, const char *label)
     demo_table tab;
     if (demo_read_table(path, 10, &tab) != 0) return -1;
     int nR = 0, nt = 0;
-    const double *gR = demo_directive(&tab, "gt_R", &nR), *gt = demo_directive(&tab, "gt_t", &nt);
+    const double *gR = demo_directive(&tab, "R", &nR), *gt = demo_directive(&tab, "t", &nt);
     const size_t n = tab.rows, hyps = 500;
     const double thresh = 0.1 / 57.29577951308232; /* 0.1 degree */
     double *times = malloc(hyps * sizeof *times);
@@ -128,6 +129,125 @@ static int run_gp3p(const char *path, const char *label)
     return 0;
 }
 
+
+/* ---- relative pose of a real view pair ---------------------------------------------------------- */
+
+static double angle_between(const double a[3], const double b[3])
+{
+    double c[3];
+    cpose_vec3_cross(a, b, c);
+    return atan2(cpose_vec3_norm(c), cpose_vec3_dot(a, b));
+}
+
+static void print_relpose_row(const char *label, const char *method, int status, const double R[9],
+                              const double t[3], const double *gR, const double *gt, double cost, size_t n,
+                              double us, const char *extra)
+{
+    if (status < 0) {
+        printf("%-18s %-5s failed: %s\n", label, method, cpose_status_str(status));
+        return;
+    }
+    printf("%-18s %-5s rot %7.3f deg  transl %7.3f deg  zeta %.3e  %9.1f us %s\n", label, method,
+           gR ? rad2deg(cpose_rotation_angle(R, gR)) : NAN, gt ? rad2deg(angle_between(t, gt)) : NAN,
+           sqrt(cost / (double)n), us, extra);
+}
+
+static int run_relpose(const char *path, const char *label)
+{
+    demo_table tab;
+    if (demo_read_table(path, 4, &tab) != 0) return -1;
+    int c1 = 0, c2 = 0, cR = 0, ct = 0;
+    const double *K1 = demo_directive(&tab, "K1", &c1), *K2 = demo_directive(&tab, "K2", &c2);
+    const double *gR = demo_directive(&tab, "R", &cR), *gt = demo_directive(&tab, "t", &ct);
+    size_t n = tab.rows;
+    if (!K1 || !K2 || c1 != 9 || c2 != 9) {
+        fprintf(stderr, "%s: needs K1 and K2 lines\n", path);
+        demo_free_table(&tab);
+        return -1;
+    }
+    if (cR != 9) gR = NULL;
+    if (ct != 3) gt = NULL;
+    double *p1 = malloc(2 * n * sizeof *p1), *p2 = malloc(2 * n * sizeof *p2);
+    double *x1 = malloc(3 * n * sizeof *x1), *x2 = malloc(3 * n * sizeof *x2);
+    int rc = -1;
+    if (!p1 || !p2 || !x1 || !x2) goto done;
+    for (size_t i = 0; i < n; ++i) {
+        p1[2 * i] = tab.v[4 * i]; p1[2 * i + 1] = tab.v[4 * i + 1];
+        p2[2 * i] = tab.v[4 * i + 2]; p2[2 * i + 1] = tab.v[4 * i + 3];
+    }
+    if (cpose_normalize_points(K1, p1, n, x1) < 0 || cpose_normalize_points(K2, p2, n, x2) < 0) goto done;
+
+    double E[9], t0 = now_us();
+    cpose_pose lin;
+    int st = cpose_essential_8pt(x1, x2, n, E);
+    if (st >= 0) st = cpose_relpose_from_essential(E, x1, x2, n, &lin);
+    double us = now_us() - t0;
+    double Elin[9], cost_lin = 0;
+    if (st >= 0) {
+        double S[9];
+        cpose_mat3_skew(lin.t, S);
+        cpose_mat3_mul(S, lin.R, Elin);
+        for (size_t i = 0; i < n; ++i) {
+            double Ex[3];
+            cpose_mat3_vec(Elin, x1 + 3 * i, Ex);
+            double r = cpose_vec3_dot(x2 + 3 * i, Ex);
+            cost_lin += r * r;
+        }
+    }
+    char nbuf[80];
+    snprintf(nbuf, sizeof nbuf, "%.40s", label);
+    print_relpose_row(nbuf, "LIN", st, lin.R, lin.t, gR, gt, cost_lin, n, us, "");
+    snprintf(nbuf, sizeof nbuf, "  N=%zu", n);
+
+    cpose_relpose_result res;
+    t0 = now_us();
+    int se = cpose_relpose_emmg(x1, x2, n, st >= 0 ? &lin : NULL, NULL, &res);
+    us = now_us() - t0;
+    char extra[96];
+    snprintf(extra, sizeof extra, "(%d it)", res.iterations);
+    print_relpose_row(nbuf, "EMMG", se, res.R, res.t, gR, gt, res.cost, n, us, extra);
+
+    cpose_sdp_report rep;
+    t0 = now_us();
+    int ss = cpose_relpose_sdp(x1, x2, n, NULL, &res, &rep);
+    us = now_us() - t0;
+    snprintf(extra, sizeof extra, "gap %.1e %s", rep.gap, rep.certified ? "certified" : "NOT certified");
+    print_relpose_row("", "SDP", ss, res.R, res.t, gR, gt, res.cost, n, us, extra);
+    rc = 0;
+done:
+    free(p1); free(p2); free(x1); free(x2);
+    demo_free_table(&tab);
+    return rc;
+}
+
+static int cmp_str(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+static int run_relpose_dir(const char *dir)
+{
+    DIR *d = opendir(dir);
+    char *names[256];
+    int count = 0, rc = 0;
+    struct dirent *e;
+    if (!d) {
+        fprintf(stderr, "cannot open %s\n", dir);
+        return -1;
+    }
+    while ((e = readdir(d)) && count < 256) {
+        size_t len = strlen(e->d_name);
+        if (len > 4 && !strcmp(e->d_name + len - 4, ".csv")) names[count++] = strdup(e->d_name);
+    }
+    closedir(d);
+    qsort(names, (size_t)count, sizeof names[0], cmp_str);
+    for (int i = 0; i < count; ++i) {
+        char path[8192], label[64];
+        snprintf(path, sizeof path, "%.4000s/%.4000s", dir, names[i]);
+        snprintf(label, sizeof label, "%.*s", (int)(strlen(names[i]) < 60 ? strlen(names[i]) - 4 : 56), names[i]);
+        rc |= run_relpose(path, label) != 0;
+        free(names[i]);
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     const char *data = "data", *gp3p_file = NULL, *relpose_file = NULL, *homog_file = NULL;
@@ -146,7 +266,7 @@ int main(int argc, char **argv)
     printf("cpose %s demo\n", cpose_version());
     if (gp3p_file || relpose_file || homog_file) {
         if (gp3p_file) rc |= run_gp3p(gp3p_file, gp3p_file) != 0;
-        (void)relpose_file;
+        if (relpose_file) rc |= run_relpose(relpose_file, "user pair") != 0;
         (void)homog_file;
         return rc;
     }
@@ -157,5 +277,11 @@ int main(int argc, char **argv)
     rc |= run_gp3p(path, "VGG Model House (0,4,8)") != 0;
     snprintf(path, sizeof path, "%s/gp3p/college_rig.csv", data);
     rc |= run_gp3p(path, "VGG Merton College I (0,1,2)") != 0;
+    print_rule();
+    printf("Relative pose (Chesi): LIN 8-point, EMMG (Riemannian Gauss-Newton), SDP relaxation + certificate\n");
+    printf("errors against ground truth; zeta = sqrt(eta / N) (Chesi eq. 38), normalised coordinates\n");
+    print_rule();
+    snprintf(path, sizeof path, "%s/vgg", data);
+    rc |= run_relpose_dir(path) != 0;
     return rc;
 }

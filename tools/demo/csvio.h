@@ -1,5 +1,5 @@
 /* Tiny reader for the demo's plain-text formats (see data/README.md): comma-separated numbers,
- * '#' comment lines, '#key v1 v2 ...' directives, and one header line of column names. */
+ * '#' comment lines, "name,v1,..." directive lines, and one header line of column names. */
 #ifndef CPOSE_DEMO_CSVIO_H
 #define CPOSE_DEMO_CSVIO_H
 
@@ -8,7 +8,7 @@
 typedef struct {
     double *v;          /* rows * cols values, row-major */
     size_t rows, cols;
-    /* up to 16 directives "#name numbers..." */
+    /* up to 16 directive lines "name,v1,v2,..." (K1, K2, R, t, ...) */
     int ndir;
     char dname[16][32];
     double dval[16][16];

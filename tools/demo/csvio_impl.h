@@ -11,7 +11,6 @@ int demo_read_table(const char *path, size_t expected_cols, demo_table *t)
     FILE *f = fopen(path, "r");
     char line[4096];
     size_t cap = 0;
-    int header_seen = 0;
     memset(t, 0, sizeof *t);
     if (!f) {
         fprintf(stderr, "cannot open %s\n", path);
@@ -22,26 +21,30 @@ int demo_read_table(const char *path, size_t expected_cols, demo_table *t)
         char *p = line;
         while (isspace((unsigned char)*p)) ++p;
         if (*p == '\0') continue;
-        if (*p == '#') {
-            char name[32];
-            int used = 0;
-            if (p[1] != ' ' && t->ndir < 16 && sscanf(p + 1, "%31s%n", name, &used) == 1) {
-                char *q = p + 1 + used;
-                int k = 0;
-                strcpy(t->dname[t->ndir], name);
+        if (*p == '#') continue;
+        if (isalpha((unsigned char)*p) || *p == '_') {
+            /* "name,v1,v2,..." is a directive (K1, R, t, ...); a line of names only is the header */
+            char *q = p;
+            int k = 0;
+            size_t len = 0;
+            while (q[len] && q[len] != ',' && !isspace((unsigned char)q[len])) ++len;
+            q += len;
+            while (*q == ',' || isspace((unsigned char)*q)) ++q;
+            if (t->ndir < 16 && len < 32) {
                 while (k < 16) {
                     char *end;
                     double x = strtod(q, &end);
                     if (end == q) break;
                     t->dval[t->ndir][k++] = x;
                     q = end;
+                    while (*q == ',' || isspace((unsigned char)*q)) ++q;
                 }
+            }
+            if (k > 0) {
+                memcpy(t->dname[t->ndir], p, len);
+                t->dname[t->ndir][len] = '\0';
                 t->dcount[t->ndir++] = k;
             }
-            continue;
-        }
-        if (!header_seen && (isalpha((unsigned char)*p) || *p == '_')) { /* column names */
-            header_seen = 1;
             continue;
         }
         if (t->rows == cap) {

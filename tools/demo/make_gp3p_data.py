@@ -14,9 +14,9 @@ HEADER = """# cpose gp3p correspondences v1
 # source: {src}
 # {credit}
 # columns: X,Y,Z (world point), ox,oy,oz (ray origin, rig frame), dx,dy,dz (ray direction, rig frame), cam
-# gt_R and gt_t: ground-truth pose p_rig = R X + t (row-major R)
-#gt_R {R}
-#gt_t {t}
+# R and t lines: ground-truth pose p_rig = R X + t (row-major R)
+R,{R}
+t,{t}
 """
 CREDITS = {
     "house": "Oxford Visual Geometry Group, Model House sequence (research use with citation); views {v} as a rig",
@@ -37,8 +37,8 @@ def main():
         with open(os.path.join(args.out, f"{name}_rig.csv"), "w") as f:
             f.write(HEADER.format(src=f"shared/data/derived/{name}_rig_gpnp.npz",
                                   credit=CREDITS[name].format(v=" ".join(map(str, d["views"]))),
-                                  R=" ".join(f"{v:.17g}" for v in R.ravel()),
-                                  t=" ".join(f"{v:.17g}" for v in t)))
+                                  R=",".join(f"{v:.17g}" for v in R.ravel()),
+                                  t=",".join(f"{v:.17g}" for v in t)))
             f.write("X,Y,Z,ox,oy,oz,dx,dy,dz,cam\n")
             for X, o, r, c in zip(d["X"], d["ray_origin_rig"], d["ray_dir_rig"], d["cam_id"]):
                 f.write(",".join(f"{v:.17g}" for v in (*X, *o, *r)) + f",{int(c)}\n")

@@ -1,0 +1,63 @@
+"""Minimal generalized absolute pose (gP3P, Miraldo & Araujo homography method; issue 3).
+
+Conventions (include/cpose/gp3p.h): row i of each (3,3) array is item i; lines are Plücker
+(d, m) with m = x × d for any point x on the line (camera frame); poses map world to camera,
+p_cam = R p_world + t.
+"""
+import numpy as np
+
+from ._common import Pose, as_array, check, dptr, ffi, lib
+
+__all__ = ["gp3p", "gp3p_rays", "gp3p_batch"]
+
+_METHODS = {None: 0, "pep14": lib.CPOSE_GP3P_PEP14, "octic": lib.CPOSE_GP3P_OCTIC}
+
+
+def _poses(buf, n):
+    return [Pose._from_c(buf[i]) for i in range(n)]
+
+
+def gp3p(points_world, line_dirs, line_moments):
+    """All poses (list of Pose, at most 8) with point i on Plücker line i (d_i, m_i)."""
+    P = as_array(points_world, (3, 3), "points_world")
+    D = as_array(line_dirs, (3, 3), "line_dirs")
+    M = as_array(line_moments, (3, 3), "line_moments")
+    out = ffi.new("cpose_pose[8]")
+    n = check(lib.cpose_gp3p(dptr(P), dptr(D), dptr(M), out), "cpose_gp3p")
+    return _poses(out, n)
+
+
+def gp3p_rays(points_world, origins, dirs, front_only=False, method=None):
+    """Poses for rays origin_i + s dir_i (directions need not be unit). front_only keeps poses with
+    every point ahead along its ray; method: None (library default), "pep14" or "octic"."""
+    if method not in _METHODS:
+        raise ValueError(f"method: expected one of {sorted(k for k in _METHODS if k)} or None, got {method!r}")
+    P = as_array(points_world, (3, 3), "points_world")
+    O = as_array(origins, (3, 3), "origins")
+    D = as_array(dirs, (3, 3), "dirs")
+    flags = _METHODS[method] | (lib.CPOSE_FRONT_ONLY if front_only else 0)
+    out = ffi.new("cpose_pose[8]")
+    n = check(lib.cpose_gp3p_rays(dptr(P), dptr(O), dptr(D), flags, out), "cpose_gp3p_rays")
+    return _poses(out, n)
+
+
+def gp3p_batch(points_world, line_dirs, line_moments):
+    """n problems in one C call: inputs (n,3,3) -> (R (n,8,3,3), t (n,8,3), count (n,)).
+    Unused slots are NaN; count[i] < 0 is the cpose_status of a problem that failed."""
+    P = as_array(points_world, (None, 3, 3), "points_world")
+    n = P.shape[0]
+    D = as_array(line_dirs, (n, 3, 3), "line_dirs")
+    M = as_array(line_moments, (n, 3, 3), "line_moments")
+    poses = np.empty((max(n, 1), 8, 12), dtype=np.float64)  # cpose_pose = {R[9], t[3]}
+    counts = np.zeros(max(n, 1), dtype=np.intc)
+    assert ffi.sizeof("cpose_pose") == 12 * 8
+    check(lib.cpose_gp3p_batch(dptr(P), dptr(D), dptr(M), n,
+                               ffi.cast("cpose_pose *", ffi.from_buffer(poses)),
+                               ffi.cast("int *", ffi.from_buffer(counts))), "cpose_gp3p_batch")
+    counts = counts[:n].astype(np.int64)
+    R = poses[:n, :, :9].reshape(n, 8, 3, 3).copy()
+    t = poses[:n, :, 9:].copy()
+    valid = np.arange(8)[None, :] < np.maximum(counts, 0)[:, None]
+    R[~valid] = np.nan
+    t[~valid] = np.nan
+    return R, t, counts

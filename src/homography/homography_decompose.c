@@ -1,0 +1,362 @@
+/* Homography decomposition H = R + (t/d) n^T: Ma, Soatto, Kosecka, Sastry, "An Invitation to 3-D
+ * Vision", Sec. 5.3.3, as summarised by Miraldo & Araujo, Sec. II-A, eqs. 6-13.
+ *
+ * Steps (equation numbers of Miraldo & Araujo):
+ *  1. eq. 7: H^T H = V Sigma^2 V^T in closed form: the trigonometric solution of the characteristic
+ *     cubic gives the most isolated eigenvalue, its eigenvector is a cross product of two rows of
+ *     H^T H - mu I (the first stage of cpose_sym3_eig, see eig_start). The polish is then done on H
+ *     itself rather than on H^T H: forming H^T H squares the condition (for a large t/d, sigma1 >> 1 >>
+ *     sigma3, v2 and v3 would mix by eps sigma1^2 instead of eps sigma1), so one-sided Jacobi
+ *     (Hestenes) rotations on the columns of B = H V make them orthogonal, which is an SVD of H with
+ *     sigma_i = |b_i| to full relative accuracy. The first rotation diagonalises the 2x2 complement;
+ *     usually one sweep suffices. (cpose_sym3_eig with its own Jacobi polish of H^T H costs 0.32 us
+ *     alone on the bench machine, more than the whole 0.3 us budget, and the squaring would remain.)
+ *  2. Proposition 1: normalise H by sigma2 (a positive factor: the caller's sign is kept).
+ *  3. eqs. 8-9 (the paper prints eq. 8 twice; the denominator is sqrt(sigma1^2 - sigma3^2)):
+ *       u_{1,2} = (sqrt(1 - sigma3^2) v1 +- sqrt(sigma1^2 - 1) v3) / sqrt(sigma1^2 - sigma3^2).
+ *     Both square roots are formed as sqrt((1 - s)(1 + s)) from the normalised singular values, and
+ *     the pair is normalised by its own hypot (v1 is orthogonal to v3), so u is a unit vector even
+ *     when sigma1 ~ 1 or sigma3 ~ 1 (translation along the plane normal, where u1 = u2).
+ *  4. eqs. 10-13: U = (v2, u, v2 x u), W = (H v2, H u, H v2 x H u), R = W U^T; H u is taken from the
+ *     refined columns b_i, not recomputed.
+ *  5. eq. 6: n = v2 x u and t/d = (H - R) n (the paper prints "(H - R) R"; from H = R + (t/d) n^T,
+ *     (H - R) n = t/d since |n| = 1). The other two solutions are (R, -t/d, -n).
+ * Pure rotation (sigma1 = sigma3 = sigma2 to rounding): H/sigma2 is itself a rotation, t = 0 and the
+ * normal is undefined; a negative multiple of a rotation is the mirror configuration (camera 2 at the
+ * reflection of camera 1 through an unknown plane): a two-parameter family, reported as degenerate.
+ *
+ * With points, the sign of H is fixed by x2^T H x1 > 0 (Ma et al.'s positive depth constraint), and
+ * the solutions are kept that put the points in front of both cameras: depth in view 1 is
+ * d / (n^T x1) and in view 2 it is d (1 + n^T R^T t/d) / ((R n)^T x2) (the plane in view-2
+ * coordinates is (R n)^T X2 = d + (R n)^T t).
+ */
+#include <cpose/homography.h>
+#include <cpose/linalg.h>
+
+#include <float.h>
+#include <math.h>
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void mat3_vec(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; ++i) y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+}
+
+static void normalise3(double v[3])
+{
+    double s = 1.0 / sqrt(dot3(v, v));
+    v[0] *= s;
+    v[1] *= s;
+    v[2] *= s;
+}
+
+/* One Hestenes rotation making columns i and j of B orthogonal, applied to V as well; returns |tan|. */
+static double hestenes(double b[3][3], double v[3][3], int i, int j)
+{
+    double al = dot3(b[i], b[i]), be = dot3(b[j], b[j]), ga = dot3(b[i], b[j]);
+    /* inner products of computed columns are known to a few eps only: below that, nothing to do
+     * (this also stops the endless O(1) rotations between columns of equal norm) */
+    if (ga * ga <= (16.0 * DBL_EPSILON * DBL_EPSILON) * (al * be)) return 0.0;
+    double zeta = (be - al) / (2.0 * ga), t, c, s;
+    if (fabs(zeta) > 1e8) {
+        /* the polishing rotations: t = 1/(2 zeta) and c = 1 to within t^2/2 < 1e-17 */
+        t = s = 0.5 / zeta;
+        c = 1.0;
+    } else {
+        t = (zeta >= 0.0 ? 1.0 : -1.0) / (fabs(zeta) + sqrt(1.0 + zeta * zeta));
+        c = 1.0 / sqrt(1.0 + t * t);
+        s = c * t;
+    }
+    for (int k = 0; k < 3; ++k) {
+        double bi = b[i][k], bj = b[j][k];
+        b[i][k] = c * bi - s * bj;
+        b[j][k] = s * bi + c * bj;
+        double vi = v[i][k], vj = v[j][k];
+        v[i][k] = c * vi - s * vj;
+        v[j][k] = s * vi + c * vj;
+    }
+    return fabs(t);
+}
+
+/* Starting basis for the SVD of H: closed-form (trigonometric) eigenvector of the most isolated
+ * eigenvalue of the symmetric A = H^T H, completed to an orthonormal basis. This is the first stage of
+ * cpose_sym3_eig; its Jacobi polish on A is replaced here by Hestenes sweeps on H V (see step 1),
+ * which also diagonalise the complement, at half the cost of the full kernel (the 0.3 us budget). */
+static void eig_start(const double A[6], double v[3][3])
+{
+    /* A packed: a00 a01 a02 a11 a12 a22 */
+    double q = (A[0] + A[3] + A[5]) / 3.0;
+    double b00 = A[0] - q, b11 = A[3] - q, b22 = A[5] - q;
+    double p2 = (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (A[1] * A[1] + A[2] * A[2] + A[4] * A[4])) / 6.0;
+    int ax = 0;
+    double x[3] = { 1.0, 0.0, 0.0 };
+    if (p2 > 0.0) {
+        double p = sqrt(p2);
+        double c00 = b00 / p, c11 = b11 / p, c22 = b22 / p, c01 = A[1] / p, c02 = A[2] / p, c12 = A[4] / p;
+        double r = 0.5 * (c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02)
+                          + c02 * (c01 * c12 - c11 * c02));
+        r = r > 1.0 ? 1.0 : (r < -1.0 ? -1.0 : r);
+        /* eigenvalues of C: 2 cos(phi + 2 pi k / 3); the isolated one is the top (r >= 0) or bottom one */
+        double phi = acos(r) / 3.0;
+        double mu = r >= 0.0 ? 2.0 * cos(phi) : 2.0 * cos(phi + 2.0943951023931954923);
+        double r0[3] = { c00 - mu, c01, c02 }, r1[3] = { c01, c11 - mu, c12 }, r2[3] = { c02, c12, c22 - mu };
+        double y[3][3];
+        cross3(r0, r1, y[0]);
+        cross3(r0, r2, y[1]);
+        cross3(r1, r2, y[2]);
+        int best = 0;
+        double nb = dot3(y[0], y[0]);
+        for (int k = 1; k < 3; ++k) {
+            double nk = dot3(y[k], y[k]);
+            if (nk > nb) {
+                nb = nk;
+                best = k;
+            }
+        }
+        if (nb > 0.0) {
+            double s = 1.0 / sqrt(nb);
+            for (int k = 0; k < 3; ++k) x[k] = y[best][k] * s;
+        }
+    }
+    if (fabs(x[1]) < fabs(x[ax])) ax = 1;
+    if (fabs(x[2]) < fabs(x[ax])) ax = 2;
+    double e[3] = { 0.0, 0.0, 0.0 };
+    e[ax] = 1.0;
+    for (int k = 0; k < 3; ++k) v[0][k] = x[k];
+    cross3(x, e, v[1]);
+    normalise3(v[1]);
+    cross3(x, v[1], v[2]);
+}
+
+static double dist3(const double a[3], const double b[3])
+{
+    double d[3] = { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+    return sqrt(dot3(d, d));
+}
+
+static void swap3(double a[3], double b[3])
+{
+    for (int k = 0; k < 3; ++k) {
+        double t = a[k];
+        a[k] = b[k];
+        b[k] = t;
+    }
+}
+
+/* R = W U^T from U = (v2, u, v2 x u) and W = (w1, w2, w1 x w2), w1 = H v2 (unit, normalised by the
+ * caller); w2 = H u is re-orthonormalised against w1 so that R is a rotation to rounding whatever the
+ * input. Returns n = v2 x u and R n. */
+static void rotation_from_pair(const double v2[3], const double u[3], const double w1[3], const double hu[3],
+                               double R[9], double n[3], double rn[3])
+{
+    double w2[3];
+    double p = dot3(hu, w1);
+    for (int k = 0; k < 3; ++k) w2[k] = hu[k] - p * w1[k];
+    normalise3(w2);
+    cross3(v2, u, n);
+    cross3(w1, w2, rn);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) R[3 * i + j] = w1[i] * v2[j] + w2[i] * u[j] + rn[i] * n[j];
+}
+
+/* Decomposition of a finite H with the given sign. Writes 4 solutions (or 1 for a pure rotation) and
+ * returns their count, or a negative status. */
+static int decompose_core(const double H[9], cpose_homography_motion sol[4])
+{
+    double hm = 0.0;
+    for (int i = 0; i < 9; ++i)
+        if (fabs(H[i]) > hm) hm = fabs(H[i]);
+    if (hm == 0.0) return CPOSE_ERR_DEGENERATE;
+    double Hs[9], rh = 1.0 / hm;
+    for (int i = 0; i < 9; ++i) Hs[i] = H[i] * rh;
+
+    /* eq. 7: A = H^T H (packed upper triangle) */
+    double A[6];
+    {
+        static const int I[6] = { 0, 0, 0, 1, 1, 2 }, J[6] = { 0, 1, 2, 1, 2, 2 };
+        for (int k = 0; k < 6; ++k)
+            A[k] = Hs[I[k]] * Hs[J[k]] + Hs[3 + I[k]] * Hs[3 + J[k]] + Hs[6 + I[k]] * Hs[6 + J[k]];
+    }
+    double v[3][3], b[3][3];
+    eig_start(A, v);
+    for (int k = 0; k < 3; ++k) mat3_vec(Hs, v[k], b[k]);
+    /* Hestenes sweeps: the first rotation diagonalises the complement of the isolated eigenvector,
+     * the others remove the closed-form error; quadratic convergence, normally one sweep. */
+    int sweep = 0;
+    for (; sweep < 10; ++sweep) {
+        /* in the first sweep the (1,2) rotation is the exact 2x2 solve of the complement, not an error */
+        double t1 = hestenes(b, v, 1, 2), tmax = sweep ? t1 : 0.0;
+        double t2 = hestenes(b, v, 0, 1), t3 = hestenes(b, v, 0, 2);
+        if (t2 > tmax) tmax = t2;
+        if (t3 > tmax) tmax = t3;
+        if (tmax < 1e-8) break; /* what is left is of order tmax^2 ~ eps */
+    }
+    if (sweep == 10) return CPOSE_ERR_NO_CONVERGENCE;
+    double s[3];
+    for (int k = 0; k < 3; ++k) s[k] = sqrt(dot3(b[k], b[k]));
+    for (int i = 0; i < 2; ++i)
+        for (int j = i + 1; j < 3; ++j)
+            if (s[j] > s[i]) {
+                double t = s[i];
+                s[i] = s[j];
+                s[j] = t;
+                swap3(b[i], b[j]);
+                swap3(v[i], v[j]);
+            }
+    if (!(s[1] > 64.0 * DBL_EPSILON * s[0])) return CPOSE_ERR_DEGENERATE; /* rank < 2 */
+
+    /* Proposition 1: sigma2 = 1 */
+    double r2 = 1.0 / s[1], s1 = s[0] * r2, s3 = s[2] * r2;
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) b[k][i] *= r2;
+    double hv2[3] = { b[1][0], b[1][1], b[1][2] }; /* |H v2| = 1 up to rounding: make it exact */
+    normalise3(hv2);
+
+    if (s1 - s3 <= 16.0 * DBL_EPSILON * s1) {
+        /* Pure rotation: every direction is preserved; U = (v2, v1, v2 x v1) gives R = H. */
+        if (cpose_mat3_det(Hs) < 0.0) return CPOSE_ERR_DEGENERATE;
+        double n[3], rn[3];
+        rotation_from_pair(v[1], v[0], hv2, b[0], sol[0].R, n, rn);
+        for (int k = 0; k < 3; ++k) sol[0].t_over_d[k] = sol[0].normal[k] = 0.0;
+        sol[0].pure_rotation = 1;
+        return 1;
+    }
+
+    /* eqs. 8-9. 1 - s3^2 and s1^2 - 1 carry absolute errors of about 2 eps s1 and 2 eps s1^2 (from
+     * the rounding of H v); below a few times that they are zero (translation along the normal, where
+     * u1 = u2): taking the square root of the rounding would tilt u by sqrt(eps). */
+    double d1 = (1.0 - s3) * (1.0 + s3), d3 = (s1 - 1.0) * (s1 + 1.0);
+    if (d1 <= 8.0 * DBL_EPSILON * s1) d1 = 0.0;
+    if (d3 <= 8.0 * DBL_EPSILON * s1 * s1) d3 = 0.0;
+    double w1 = sqrt(d1), w3 = sqrt(d3);
+    if (w1 == 0.0 && w3 == 0.0) w1 = 1.0; /* unreachable: that is the pure rotation above */
+    double D = 1.0 / sqrt(w1 * w1 + w3 * w3); /* no overflow: s1 <= 1 / (64 eps) */
+    w1 *= D;
+    w3 *= D;
+    for (int m = 0; m < 2; ++m) {
+        double sg = m == 0 ? 1.0 : -1.0;
+        double u[3], hu[3], n[3], rn[3], hn[3];
+        for (int k = 0; k < 3; ++k) {
+            u[k] = w1 * v[0][k] + sg * w3 * v[2][k];
+            hu[k] = w1 * b[0][k] + sg * w3 * b[2][k];
+        }
+        /* eqs. 10-13 */
+        cpose_homography_motion *a = &sol[m];
+        rotation_from_pair(v[1], u, hv2, hu, a->R, n, rn);
+        /* eq. 6: t/d = (H - R) n = H n - R n, with H n from the columns b_k = H v_k */
+        double c0 = dot3(n, v[0]), c1 = dot3(n, v[1]), c2 = dot3(n, v[2]);
+        for (int k = 0; k < 3; ++k) hn[k] = c0 * b[0][k] + c1 * b[1][k] + c2 * b[2][k];
+        for (int k = 0; k < 3; ++k) {
+            a->normal[k] = n[k];
+            a->t_over_d[k] = hn[k] - rn[k];
+        }
+        a->pure_rotation = 0;
+        /* present each pair with the normal facing view 1's optical axis (n_z >= 0) first */
+        if (a->normal[2] < 0.0)
+            for (int k = 0; k < 3; ++k) {
+                a->normal[k] = -a->normal[k];
+                a->t_over_d[k] = -a->t_over_d[k];
+            }
+        cpose_homography_motion *c = &sol[m + 2];
+        for (int k = 0; k < 9; ++k) c->R[k] = a->R[k];
+        for (int k = 0; k < 3; ++k) {
+            c->normal[k] = -a->normal[k];
+            c->t_over_d[k] = -a->t_over_d[k];
+        }
+        c->pure_rotation = 0;
+    }
+    return 4;
+}
+
+static int all_finite(const double *x, size_t n)
+{
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(x[i])) return 0;
+    return 1;
+}
+
+int cpose_homography_decompose(const double H[9], const double *x1, const double *x2, size_t n,
+                               cpose_homography_motion out[4])
+{
+    if (!H || !out) return CPOSE_ERR_INVALID_ARG;
+    if ((x1 == NULL) != (x2 == NULL)) return CPOSE_ERR_INVALID_ARG;
+    if (!all_finite(H, 9)) return CPOSE_ERR_NONFINITE;
+    cpose_homography_motion sol[4];
+    if (!x1) return decompose_core(H, out);
+    if (n == 0) return CPOSE_ERR_TOO_FEW_POINTS;
+    if (!all_finite(x1, 3 * n) || !all_finite(x2, 3 * n)) return CPOSE_ERR_NONFINITE;
+
+    /* Sign of H from x2 ~ +H x1 (positive depth in both views): majority vote, ties by the sum of
+     * normalised values. */
+    double hm = 0.0;
+    for (int i = 0; i < 9; ++i)
+        if (fabs(H[i]) > hm) hm = fabs(H[i]);
+    if (hm == 0.0) return CPOSE_ERR_DEGENERATE;
+    double Hs[9], rh = 1.0 / hm;
+    for (int i = 0; i < 9; ++i) Hs[i] = H[i] * rh;
+    long vote = 0;
+    double sum = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        double hx[3];
+        mat3_vec(Hs, x1 + 3 * i, hx);
+        double e = dot3(x2 + 3 * i, hx);
+        vote += (e > 0.0) - (e < 0.0);
+    }
+    if (vote == 0) /* tie: the sum of cosines decides */
+        for (size_t i = 0; i < n; ++i) {
+            double hx[3];
+            mat3_vec(Hs, x1 + 3 * i, hx);
+            double den = sqrt(dot3(hx, hx) * dot3(x2 + 3 * i, x2 + 3 * i));
+            if (den > 0.0) sum += dot3(x2 + 3 * i, hx) / den;
+        }
+    if (vote < 0 || (vote == 0 && sum < 0.0))
+        for (int i = 0; i < 9; ++i) Hs[i] = -Hs[i];
+    else if (vote == 0 && sum == 0.0)
+        return CPOSE_ERR_DEGENERATE;
+
+    int m = decompose_core(Hs, sol);
+    if (m < 0) return m;
+    if (m == 1) {
+        out[0] = sol[0];
+        return 1;
+    }
+
+    /* Points in front of both cameras. A pair (R, t/d, n), (R, -t/d, -n) flips every depth, so at
+     * most one member of each pair can have more than half the points in front. */
+    long cnt[4];
+    long best = 0;
+    for (int k = 0; k < 4; ++k) {
+        const cpose_homography_motion *a = &sol[k];
+        double rn[3];
+        mat3_vec(a->R, a->normal, rn);
+        double g = 1.0 + dot3(rn, a->t_over_d); /* d2 / d = det(H / sigma2) */
+        cnt[k] = 0;
+        for (size_t i = 0; i < n; ++i) {
+            double z1 = dot3(a->normal, x1 + 3 * i);
+            double z2 = g * dot3(rn, x2 + 3 * i);
+            if (z1 > 0.0 && z2 > 0.0) ++cnt[k];
+        }
+        if (cnt[k] > best) best = cnt[k];
+    }
+    /* all points in front, or (noisy data) the best count when it is a clear majority */
+    if (!(2 * best > (long)n)) return CPOSE_ERR_NO_SOLUTION;
+    int idx[2], nk = 0;
+    for (int k = 0; k < 4 && nk < 2; ++k)
+        if (cnt[k] == best) idx[nk++] = k;
+    /* a runner-up with a majority but not all points, when the best has all of them, is dropped */
+    if (nk == 2) {
+        const cpose_homography_motion *a = &sol[idx[0]], *c = &sol[idx[1]];
+        /* translation along the normal: both physical solutions coincide */
+        if (cpose_rotation_angle(a->R, c->R) < 1e-13 && dist3(a->normal, c->normal) < 1e-13) nk = 1;
+    }
+    for (int k = 0; k < nk; ++k) out[k] = sol[idx[k]];
+    return nk;
+}

@@ -1,0 +1,116 @@
+/* Homography with a known plane -> the unique pose (Miraldo & Araujo, Theorem 1, eq. 4).
+ *
+ * Model (eq. 4): for points X on the plane pi_bar^T X = pi_0 (source frame),
+ *     H X = lambda (R X + t),   H = lambda (R + t pi_bar^T / pi_0).
+ *
+ * Method. Instead of running the four-fold decomposition of eq. 6 and picking the candidate whose
+ * normal matches the plane, we use the plane directly: for every direction e in the plane
+ * (pi_bar^T e = 0) the translation term vanishes, H e = lambda R e. With an orthonormal basis
+ * (e1, e2) of the plane directions and n = pi_bar / |pi_bar| = e1 x e2:
+ *     R e1 = H e1 / lambda,  R e2 = H e2 / lambda,  R n = (R e1) x (R e2),
+ *     t = H X0 / lambda - R X0   for the plane point X0 = (pi_0 / |pi_bar|) n.
+ * Why this rather than "decompose and match": it needs no eigen-decomposition of H^T H (so none of
+ * its conditioning near sigma1 ~ sigma2 ~ sigma3, or for H dominated by t pi_bar^T / pi_0), no case
+ * split for pure rotation or det(H) < 0 (which are ordinary cases here), no matching tolerance, and
+ * it is exact to rounding for an exact H (a few dozen flops). For an inexact H (noise, a solver
+ * residual) the two columns H e1, H e2 are replaced by their orthogonal-Procrustes (polar) factor,
+ * i.e. the rotation closest in Frobenius norm to H on the plane, and lambda by the least-squares scale
+ * tr((M^T M)^(1/2)) / 2 with M = [H e1, H e2], all in closed form (2x2 matrix square root).
+ *
+ * Sign. lambda > 0 is assumed (the caller's sign is kept). -H is NOT the same pose: it is the valid
+ * homography of the pose R' = R Rot(n, pi), t' = -(R X0 + t) - R' X0, which maps every plane point to
+ * the negative of its image (both signs pass this function; a cheirality test tells them apart, as
+ * in the paper's central case, Sec. II-C, where H and -H are both solutions).
+ */
+#include <cpose/homography.h>
+
+#include <math.h>
+
+static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void mat3_vec(const double A[9], const double x[3], double y[3])
+{
+    for (int i = 0; i < 3; ++i) y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
+}
+
+/* Above this value of ||H||_F / lambda (about 1/sqrt(eps)), the term t pi_bar^T / pi_0 swamps the
+ * rotation: R would carry only half the digits (rounding of H alone costs kappa * eps). */
+#define KNOWN_PLANE_MAX_KAPPA 1e8
+
+int cpose_homography_decompose_known_plane(const double H[9], const double plane[4], cpose_pose *out)
+{
+    if (!H || !plane || !out) return CPOSE_ERR_INVALID_ARG;
+    for (int i = 0; i < 9; ++i)
+        if (!isfinite(H[i])) return CPOSE_ERR_NONFINITE;
+    for (int i = 0; i < 4; ++i)
+        if (!isfinite(plane[i])) return CPOSE_ERR_NONFINITE;
+
+    double pn = sqrt(dot3(plane, plane));
+    if (!(pn > 0.0) || !isfinite(pn)) return CPOSE_ERR_DEGENERATE; /* no plane normal */
+    double n[3] = { plane[0] / pn, plane[1] / pn, plane[2] / pn };
+    double dist = plane[3] / pn; /* signed distance of the plane from the source origin */
+    /* pi_0 = 0: the plane passes through the origin and eq. 4 (division by pi_0) does not exist. */
+    if (dist == 0.0) return CPOSE_ERR_DEGENERATE;
+
+    /* Work with H / max|H_ij|: the scale is free, this keeps every product below overflow. */
+    double hm = 0.0;
+    for (int i = 0; i < 9; ++i)
+        if (fabs(H[i]) > hm) hm = fabs(H[i]);
+    if (hm == 0.0) return CPOSE_ERR_DEGENERATE;
+    double Hs[9], hf2 = 0.0;
+    for (int i = 0; i < 9; ++i) {
+        Hs[i] = H[i] / hm;
+        hf2 += Hs[i] * Hs[i];
+    }
+
+    /* Orthonormal in-plane basis with e1 x e2 = n (e1 from the axis least aligned with n). */
+    int ax = 0;
+    if (fabs(n[1]) < fabs(n[ax])) ax = 1;
+    if (fabs(n[2]) < fabs(n[ax])) ax = 2;
+    double ea[3] = { 0.0, 0.0, 0.0 }, e1[3], e2[3];
+    ea[ax] = 1.0;
+    cross3(n, ea, e1);
+    double ne1 = sqrt(dot3(e1, e1));
+    for (int k = 0; k < 3; ++k) e1[k] /= ne1;
+    cross3(n, e1, e2); /* e1 x (n x e1) = n */
+
+    double a[3], b[3], c[3];
+    mat3_vec(Hs, e1, a); /* = lambda R e1 */
+    mat3_vec(Hs, e2, b); /* = lambda R e2 */
+    cross3(a, b, c);
+    double aa = dot3(a, a), bb = dot3(b, b), ab = dot3(a, b);
+    double sd = sqrt(dot3(c, c)); /* sqrt(det M^T M), M = [a b], computed without cancellation */
+    /* H must map the plane onto a plane: a rank-deficient restriction has no rotation. */
+    if (!(sd > 1e-14 * (aa + bb))) return CPOSE_ERR_DEGENERATE;
+
+    /* Polar factor of M: Q = M (M^T M)^(-1/2), with sqrt(S) = (S + sqrt(det S) I) / tau for a 2x2 SPD
+     * S, tau = sqrt(tr S + 2 sqrt(det S)); det sqrt(S) = sd. Exact H: S = lambda^2 I, Q = M / lambda. */
+    double tau = sqrt(aa + bb + 2.0 * sd);
+    double p = (aa + sd) / tau, q = ab / tau, r = (bb + sd) / tau;
+    double lambda = 0.5 * tau; /* tr(sqrt S) / 2 */
+    if (sqrt(hf2) > KNOWN_PLANE_MAX_KAPPA * lambda) return CPOSE_ERR_DEGENERATE;
+
+    double r1[3], r2[3], r3[3];
+    for (int k = 0; k < 3; ++k) {
+        r1[k] = (r * a[k] - q * b[k]) / sd;
+        r2[k] = (p * b[k] - q * a[k]) / sd;
+    }
+    cross3(r1, r2, r3); /* R n */
+
+    /* R = r1 e1^T + r2 e2^T + r3 n^T */
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) out->R[3 * i + j] = r1[i] * e1[j] + r2[i] * e2[j] + r3[i] * n[j];
+
+    /* t = H X0 / lambda - R X0 with X0 = dist n on the plane, R X0 = dist r3. */
+    double hn[3];
+    mat3_vec(Hs, n, hn);
+    for (int k = 0; k < 3; ++k) out->t[k] = dist * (hn[k] / lambda - r3[k]);
+    return 1;
+}

@@ -1,0 +1,681 @@
+/* gP3P (Miraldo & Araujo) stage by stage: null space of N, quadric coefficients, the generated
+ * eigenproblem fill, the eigen step, the decomposition, and the full solver on the paper's protocol
+ * (cube of side 500, random lines through random points, random rigid motion), the central case,
+ * a plane through the origin and degenerate inputs. */
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "gp3p/gp3p_internal.h"
+
+/* ---- instances ---------------------------------------------------------------------------- */
+typedef struct {
+    double pw[9], d[9], m[9], x[9]; /* world points, unit directions, moments, a point of each line */
+    double R[9], t[3];
+} inst;
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+/* Paper protocol: camera-frame points in the cube [-250, 250]^3, random unit directions, the line's
+ * reference point x = p - u d (u in [0, 100], so the point lies ahead), random R and t. Central: x = 0. */
+static void make_instance(tu_rng *g, int central, inst *I)
+{
+    tu_rotation(g, I->R);
+    for (int k = 0; k < 3; ++k) I->t[k] = tu_range(g, -250, 250);
+    for (int i = 0; i < 3; ++i) {
+        double pc[3], *d = I->d + 3 * i, *x = I->x + 3 * i;
+        for (int k = 0; k < 3; ++k) pc[k] = tu_range(g, -250, 250);
+        if (central) {
+            double n = sqrt(dot(pc, pc));
+            for (int k = 0; k < 3; ++k) { d[k] = pc[k] / n; x[k] = 0.0; }
+        } else {
+            tu_unit3(g, d);
+            double u = tu_range(g, 0, 100);
+            for (int k = 0; k < 3; ++k) x[k] = pc[k] - u * d[k];
+        }
+        cross(x, d, I->m + 3 * i);
+        if (central) I->m[3 * i] = I->m[3 * i + 1] = I->m[3 * i + 2] = 0.0;
+        for (int k = 0; k < 3; ++k) { /* p_w = R^T (p_c - t) */
+            double s = 0.0;
+            for (int j = 0; j < 3; ++j) s += I->R[3 * j + k] * (pc[j] - I->t[j]);
+            I->pw[3 * i + k] = s;
+        }
+    }
+}
+
+/* Independent check of a pose: incidence distance / (500 + |p_c|) and rotation property. */
+static double pose_incidence(const inst *I, const cpose_pose *P)
+{
+    double worst = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        double pc[3], r[3];
+        for (int k = 0; k < 3; ++k)
+            pc[k] = P->R[3 * k] * I->pw[3 * i] + P->R[3 * k + 1] * I->pw[3 * i + 1] + P->R[3 * k + 2] * I->pw[3 * i + 2] + P->t[k];
+        cross(I->d + 3 * i, pc, r);
+        for (int k = 0; k < 3; ++k) r[k] += I->m[3 * i + k];
+        double e = sqrt(dot(r, r)) / (sqrt(dot(I->d + 3 * i, I->d + 3 * i)) * (500.0 + sqrt(dot(pc, pc))));
+        if (e > worst) worst = e;
+    }
+    return worst;
+}
+
+/* Smallest max(rotation angle, |dt| / 500) over the returned poses. */
+static double best_error(const inst *I, const cpose_pose *P, int n)
+{
+    double best = INFINITY;
+    for (int s = 0; s < n; ++s) {
+        double e = cpose_rotation_angle(P[s].R, I->R);
+        double dt = 0.0;
+        for (int k = 0; k < 3; ++k) dt = fmax(dt, fabs(P[s].t[k] - I->t[k]));
+        e = fmax(e, dt / 500.0);
+        if (e < best) best = e;
+    }
+    return best;
+}
+
+/* Ground-truth homography in the normalised frames of f: H = R' + t' n^T (plane n^T p' = 1). */
+static void true_homography(const inst *I, const cpose__gp3p_frame *f, double H[9])
+{
+    /* p_c' = (R p + t - o) / s with p = s (p' - n) + c: R' = R, t' = (R c + t - o) / s - R n */
+    double Rc[3], Rn[3], tp[3];
+    for (int k = 0; k < 3; ++k) {
+        Rc[k] = I->R[3 * k] * f->c[0] + I->R[3 * k + 1] * f->c[1] + I->R[3 * k + 2] * f->c[2];
+        Rn[k] = I->R[3 * k] * f->n[0] + I->R[3 * k + 1] * f->n[1] + I->R[3 * k + 2] * f->n[2];
+        tp[k] = (Rc[k] + I->t[k] - f->o[k]) / f->s - Rn[k];
+    }
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) H[3 * r + c] = I->R[3 * r + c] + tp[r] * f->n[c];
+}
+
+/* (a, b, c) of H in the parametrisation F (least squares: F1..F3 orthonormal, F4 orthogonal). */
+static void coords_of(double F[4][9], const double H[9], double abc[3])
+{
+    for (int l = 0; l < 3; ++l) {
+        double s = 0.0;
+        for (int e = 0; e < 9; ++e) s += F[l][e] * (H[e] - F[3][e]);
+        abc[l] = s;
+    }
+}
+
+/* ---- stage 1: null space of N ------------------------------------------------------------- */
+START_TEST(test_nullspace)
+{
+    tu_rng g;
+    tu_seed(&g, 101);
+    tu_worst wn = { "N xi (closed form)", 0, 0 }, wo = { "orthonormality F1..F3", 0, 0 },
+             wp = { "projector closed form vs SVD", 0, 0 };
+    for (int trial = 0; trial < 300; ++trial) {
+        inst I;
+        make_instance(&g, trial % 5 == 0, &I);
+        cpose__gp3p_frame f;
+        ck_assert_int_eq(cpose__gp3p_frame_setup(I.pw, I.d, I.m, &f), CPOSE_OK);
+        double F[2][4][9];
+        for (int use_svd = 0; use_svd < 2; ++use_svd) {
+            ck_assert_int_eq(cpose__gp3p_homography_space(&f, use_svd, F[use_svd]), CPOSE_OK);
+            /* incidence of eq. 15 with d x p = -m: D H p_i + m_i xi10 = 0 for xi = (F_l, 0), (F4, 1) */
+            for (int l = 0; l < 4; ++l)
+                for (int i = 0; i < 3; ++i) {
+                    double Hp[3], r[3];
+                    for (int k = 0; k < 3; ++k)
+                        Hp[k] = F[use_svd][l][3 * k] * f.p[3 * i] + F[use_svd][l][3 * k + 1] * f.p[3 * i + 1] +
+                                F[use_svd][l][3 * k + 2] * f.p[3 * i + 2];
+                    cross(f.d + 3 * i, Hp, r);
+                    if (l == 3)
+                        for (int k = 0; k < 3; ++k) r[k] += f.m[3 * i + k];
+                    double sc = 1.0 + sqrt(dot(Hp, Hp));
+                    tu_worst_update(&wn, sqrt(dot(r, r)) / sc);
+                    ck_assert_double_le(sqrt(dot(r, r)) / sc, 1e-13);
+                }
+            /* F1..F3 orthonormal, F4 orthogonal to them (minimum-norm particular solution) */
+            for (int a = 0; a < 4; ++a)
+                for (int b = a; b < 4; ++b) {
+                    if (a == 3 && b == 3) continue;
+                    double s = 0.0;
+                    for (int e = 0; e < 9; ++e) s += F[use_svd][a][e] * F[use_svd][b][e];
+                    double want = (a == b) ? 1.0 : 0.0;
+                    double sc = (b == 3) ? 1.0 + sqrt(tu_norm(F[use_svd][3], 9)) : 1.0;
+                    tu_worst_update(&wo, fabs(s - want) / sc);
+                    ck_assert_double_le(fabs(s - want) / sc, 1e-13);
+                }
+        }
+        /* same homogeneous space (projectors) and same F4 (unique minimum-norm solution) */
+        for (int e1 = 0; e1 < 9; ++e1)
+            for (int e2 = 0; e2 < 9; ++e2) {
+                double p0 = 0.0, p1 = 0.0;
+                for (int l = 0; l < 3; ++l) { p0 += F[0][l][e1] * F[0][l][e2]; p1 += F[1][l][e1] * F[1][l][e2]; }
+                tu_worst_update(&wp, fabs(p0 - p1));
+                ck_assert_double_le(fabs(p0 - p1), 1e-12);
+            }
+        double f4n = tu_norm(F[0][3], 9);
+        ck_assert_double_le(tu_max_abs_diff(F[0][3], F[1][3], 9), 1e-12 * (1.0 + f4n));
+        /* central data: F4 = 0 exactly (eq. 31) */
+        if (trial % 5 == 0) ck_assert_double_eq(f4n, 0.0);
+    }
+    tu_worst_report(&wn);
+    tu_worst_report(&wo);
+    tu_worst_report(&wp);
+}
+END_TEST
+
+/* ---- stage 2: quadric coefficients vs direct evaluation of |H q|^2 - |q|^2 ---------------------- */
+START_TEST(test_quadric_coeffs)
+{
+    tu_rng g;
+    tu_seed(&g, 202);
+    tu_worst w = { "quadric coefficients vs |Hq|^2-|q|^2", 0, 0 };
+    for (int trial = 0; trial < 200; ++trial) {
+        cpose__gp3p_frame f;
+        memset(&f, 0, sizeof f);
+        for (int e = 0; e < 9; ++e) f.p[e] = tu_normal(&g);
+        double F[4][9], k[3][10];
+        for (int l = 0; l < 4; ++l)
+            for (int e = 0; e < 9; ++e) F[l][e] = tu_normal(&g);
+        cpose__gp3p_quadric_coeffs(&f, F, k);
+        for (int s = 0; s < 10; ++s) {
+            double a = tu_normal(&g), b = tu_normal(&g), c = tu_normal(&g);
+            double H[9];
+            for (int e = 0; e < 9; ++e) H[e] = a * F[0][e] + b * F[1][e] + c * F[2][e] + F[3][e];
+            static const int pr[3][2] = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+            for (int j = 0; j < 3; ++j) {
+                double q[3], Hq[3];
+                for (int r = 0; r < 3; ++r) q[r] = f.p[3 * pr[j][0] + r] - f.p[3 * pr[j][1] + r];
+                for (int r = 0; r < 3; ++r) Hq[r] = H[3 * r] * q[0] + H[3 * r + 1] * q[1] + H[3 * r + 2] * q[2];
+                double direct = (dot(Hq, Hq) - dot(q, q)) / dot(q, q);
+                const double mono[10] = { a * a, b * b, c * c, a * b, a * c, b * c, a, b, c, 1 };
+                double val = 0.0, sc = 0.0;
+                for (int i = 0; i < 10; ++i) { val += k[j][i] * mono[i]; sc += fabs(k[j][i] * mono[i]); }
+                tu_worst_update(&w, fabs(val - direct) / (1.0 + sc));
+                ck_assert_double_le(fabs(val - direct) / (1.0 + sc), 1e-13);
+            }
+        }
+    }
+    tu_worst_report(&w);
+}
+END_TEST
+
+/* ---- stage 3a: generated C0 / C1 / C2 fill against the polynomial products -------------------- */
+/* coefficient of b^i c^j a^p in the product b^mi c^mj f_q (the quadric's 10 terms, eq. 29) */
+static double product_coeff(const double k[3][10], int mi, int mj, int q, int i, int j, int p)
+{
+    static const int ea[10] = { 2, 0, 0, 1, 1, 0, 1, 0, 0, 0 };
+    static const int eb[10] = { 0, 2, 0, 1, 0, 1, 0, 1, 0, 0 };
+    static const int ec[10] = { 0, 0, 2, 0, 1, 1, 0, 0, 1, 0 };
+    double s = 0.0;
+    for (int t = 0; t < 10; ++t)
+        if (ea[t] == p && eb[t] + mi == i && ec[t] + mj == j) s += k[q][t];
+    return s;
+}
+
+START_TEST(test_pep14_fill)
+{
+    tu_rng g;
+    tu_seed(&g, 303);
+    for (int trial = 0; trial < 50; ++trial) {
+        double k[3][10];
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 10; ++i) k[j][i] = tu_normal(&g);
+        double C[3][225];
+        for (int r = 0; r < 15; ++r)
+            for (int c = 0; c < 15; ++c)
+                for (int p = 0; p < 3; ++p)
+                    C[p][15 * r + c] = product_coeff((const double(*)[10])k, cpose__pep14_rows[r][0], cpose__pep14_rows[r][1],
+                                                     cpose__pep14_rows[r][2], cpose__pep14_mono[c][0],
+                                                     cpose__pep14_mono[c][1], p);
+        /* every product's monomials are among the 15 of eq. 36 (the sum of coefficients is complete) */
+        for (int r = 0; r < 15; ++r) {
+            double tot = 0.0, want = 0.0;
+            for (int c = 0; c < 15; ++c) tot += C[0][15 * r + c] + C[1][15 * r + c] + C[2][15 * r + c];
+            for (int t = 0; t < 10; ++t) want += k[cpose__pep14_rows[r][2]][t];
+            ck_assert_double_le(fabs(tot - want), 1e-12 * (1 + fabs(want)));
+        }
+        double C0[225], B[210];
+        cpose__pep14_fill_c0((const double(*)[10])k, C0);
+        cpose__pep14_fill_rhs((const double(*)[10])k, B);
+        ck_assert_double_eq(tu_max_abs_diff(C0, C[0], 225), 0.0);
+        for (int r = 0; r < 15; ++r)
+            for (int s = 0; s < 14; ++s) {
+                int col = cpose__pep14_keep[s];
+                double want = col < 15 ? C[2][15 * r + col] : C[1][15 * r + col - 15];
+                ck_assert_double_eq(B[14 * r + s], want);
+            }
+        /* the full inverted companion matrix (eq. 37), built here, has zero columns exactly where
+         * entries were deleted, and its kept part equals the generated 14x14 assembly */
+        double LU[225], X[15 * 30];
+        int piv[15];
+        memcpy(LU, C[0], sizeof LU);
+        ck_assert_int_eq(cpose_lu_factor(LU, 15, piv, NULL), CPOSE_OK);
+        for (int r = 0; r < 15; ++r)
+            for (int c = 0; c < 15; ++c) { X[30 * r + c] = C[2][15 * r + c]; X[30 * r + 15 + c] = C[1][15 * r + c]; }
+        ck_assert_int_eq(cpose_lu_solve(LU, 15, piv, X, 30), CPOSE_OK);
+        static double Cf[30][30];
+        memset(Cf, 0, sizeof Cf);
+        for (int i = 0; i < 15; ++i) {
+            Cf[i][15 + i] = 1.0;
+            for (int j = 0; j < 30; ++j) Cf[15 + i][j] = -X[30 * i + j];
+        }
+        int kept[30] = { 0 };
+        for (int s = 0; s < 14; ++s) kept[cpose__pep14_keep[s]] = 1;
+        for (int j = 0; j < 30; ++j) {
+            if (kept[j]) continue;
+            for (int i = 0; i < 30; ++i)
+                if (kept[i]) ck_assert_double_le(fabs(Cf[i][j]), 1e-12);
+        }
+        double Xr[210], A[196];
+        for (int r = 0; r < 15; ++r)
+            for (int s = 0; s < 14; ++s) Xr[14 * r + s] = X[30 * r + cpose__pep14_keep[s]];
+        cpose__pep14_assemble(Xr, A);
+        for (int r = 0; r < 14; ++r)
+            for (int s = 0; s < 14; ++s)
+                ck_assert_double_le(fabs(A[14 * r + s] - Cf[cpose__pep14_keep[r]][cpose__pep14_keep[s]]), 1e-12);
+        /* reading b, c and 1 from the reduced vector */
+        ck_assert_int_eq(cpose__pep14_keep[cpose__pep14_pos_b], 12);
+        ck_assert_int_eq(cpose__pep14_keep[cpose__pep14_pos_c], 13);
+        ck_assert_int_eq(cpose__pep14_keep[cpose__pep14_pos_1], 14);
+        ck_assert_int_eq(cpose__pep14_mono[12][0] * 10 + cpose__pep14_mono[12][1], 10);
+        ck_assert_int_eq(cpose__pep14_mono[13][0] * 10 + cpose__pep14_mono[13][1], 1);
+    }
+}
+END_TEST
+
+/* ---- stage 3b: the eigen step: roots satisfy the quadrics, ground truth among them ------------- */
+START_TEST(test_pep14_roots)
+{
+    tu_rng g;
+    tu_seed(&g, 404);
+    tu_worst wr = { "PEP14 root quadric residual", 0, 0 }, wt = { "PEP14 ground-truth (a,b,c) error", 0, 0 };
+    int missed = 0;
+    for (int trial = 0; trial < 500; ++trial) {
+        inst I;
+        make_instance(&g, trial % 4 == 0, &I);
+        cpose__gp3p_frame f;
+        ck_assert_int_eq(cpose__gp3p_frame_setup(I.pw, I.d, I.m, &f), CPOSE_OK);
+        double F[4][9], k[3][10], H[9], abc[3], sol[8][3];
+        ck_assert_int_eq(cpose__gp3p_homography_space(&f, 0, F), CPOSE_OK);
+        cpose__gp3p_quadric_coeffs(&f, F, k);
+        true_homography(&I, &f, H);
+        coords_of(F, H, abc);
+        int n = cpose__quadrics_pep14((const double(*)[10])k, sol, 8);
+        ck_assert_int_ge(n, 1);
+        /* the literal 14x14 eigenproblem finds the same number of roots */
+        double solf[8][3];
+        int nf = cpose__quadrics_pep14_full((const double(*)[10])k, solf, 8);
+        ck_assert_int_eq(nf, n);
+        ck_assert_int_le(n, 8);
+        double best = INFINITY;
+        for (int s = 0; s < n; ++s) {
+            double a = sol[s][0], b = sol[s][1], c = sol[s][2];
+            const double mono[10] = { a * a, b * b, c * c, a * b, a * c, b * c, a, b, c, 1 };
+            for (int j = 0; j < 3; ++j) {
+                double v = 0.0, sc = 0.0;
+                for (int i = 0; i < 10; ++i) { v += k[j][i] * mono[i]; sc += fabs(k[j][i] * mono[i]); }
+                tu_worst_update(&wr, fabs(v) / sc);
+                ck_assert_double_le(fabs(v) / sc, 1e-10);
+            }
+            double e = fmax(fabs(a - abc[0]), fmax(fabs(b - abc[1]), fabs(c - abc[2]))) /
+                       (1.0 + fmax(fabs(abc[0]), fmax(fabs(abc[1]), fabs(abc[2]))));
+            if (e < best) best = e;
+            for (int s2 = 0; s2 < s; ++s2) /* distinct roots */
+                ck_assert_double_gt(tu_max_abs_diff(sol[s], sol[s2], 3), 1e-9);
+        }
+        if (best > 1e-8) ++missed;
+        else tu_worst_update(&wt, best);
+        /* central: roots in +- pairs */
+        if (trial % 4 == 0) {
+            ck_assert_int_eq(n % 2, 0);
+            for (int s = 0; s < n; ++s) {
+                double bp = INFINITY;
+                for (int s2 = 0; s2 < n; ++s2)
+                    bp = fmin(bp, fabs(sol[s][0] + sol[s2][0]) + fabs(sol[s][1] + sol[s2][1]) + fabs(sol[s][2] + sol[s2][2]));
+                ck_assert_double_le(bp, 1e-8 * (1 + fabs(sol[s][0]) + fabs(sol[s][1]) + fabs(sol[s][2])));
+            }
+        }
+    }
+    tu_worst_report(&wr);
+    tu_worst_report(&wt);
+    ck_assert_int_eq(missed, 0);
+}
+END_TEST
+
+/* Root finder contract on random quadrics: NULL / NaN statuses and a small buffer. */
+START_TEST(test_pep14_contract)
+{
+    double k[3][10] = { { 0 } }, sol[8][3];
+    ck_assert_int_eq(cpose__quadrics_pep14(NULL, sol, 8), CPOSE_ERR_INVALID_ARG);
+    tu_rng g;
+    tu_seed(&g, 505);
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 10; ++i) k[j][i] = tu_normal(&g);
+    int n = cpose__quadrics_pep14((const double(*)[10])k, sol, 8);
+    ck_assert_int_ge(n, 0);
+    if (n > 1) ck_assert_int_eq(cpose__quadrics_pep14((const double(*)[10])k, sol, 1), 1);
+    k[1][4] = NAN;
+    ck_assert_int_eq(cpose__quadrics_pep14((const double(*)[10])k, sol, 8), CPOSE_ERR_NONFINITE);
+}
+END_TEST
+
+/* ---- stage 4: decomposition with the known plane (Theorem 1) ----------------------------------- */
+START_TEST(test_decomposition)
+{
+    tu_rng g;
+    tu_seed(&g, 606);
+    tu_worst w = { "known-plane decomposition of the true H", 0, 0 };
+    for (int trial = 0; trial < 300; ++trial) {
+        inst I;
+        make_instance(&g, 0, &I);
+        cpose__gp3p_frame f;
+        ck_assert_int_eq(cpose__gp3p_frame_setup(I.pw, I.d, I.m, &f), CPOSE_OK);
+        double H[9];
+        true_homography(&I, &f, H);
+        const double plane[4] = { f.n[0], f.n[1], f.n[2], 1.0 };
+        cpose_pose P;
+        ck_assert_int_eq(cpose_homography_decompose_known_plane(H, plane, &P), 1);
+        double e = cpose_rotation_angle(P.R, I.R);
+        /* t' = H n - R n */
+        for (int k = 0; k < 3; ++k) {
+            double tp = H[3 * k] * f.n[0] + H[3 * k + 1] * f.n[1] + H[3 * k + 2] * f.n[2] -
+                        (I.R[3 * k] * f.n[0] + I.R[3 * k + 1] * f.n[1] + I.R[3 * k + 2] * f.n[2]);
+            e = fmax(e, fabs(P.t[k] - tp) / (1.0 + fabs(tp)));
+        }
+        tu_worst_update(&w, e);
+        ck_assert_double_le(e, 1e-12);
+        /* the normalised points map onto the lines */
+        for (int i = 0; i < 3; ++i) {
+            double pc[3], r[3];
+            for (int k = 0; k < 3; ++k)
+                pc[k] = P.R[3 * k] * f.p[3 * i] + P.R[3 * k + 1] * f.p[3 * i + 1] + P.R[3 * k + 2] * f.p[3 * i + 2] + P.t[k];
+            cross(f.d + 3 * i, pc, r);
+            for (int k = 0; k < 3; ++k) r[k] += f.m[3 * i + k];
+            ck_assert_double_le(sqrt(dot(r, r)), 1e-11 * (1.0 + sqrt(dot(pc, pc))));
+        }
+    }
+    tu_worst_report(&w);
+}
+END_TEST
+
+/* ---- full solver -------------------------------------------------------------------------------- */
+static void run_protocol(uint64_t seed, int trials, int central, unsigned opts, int max_fail, double med_tol)
+{
+    tu_rng g;
+    tu_seed(&g, seed);
+    tu_worst wi = { central ? "incidence, central" : "incidence, generalized", 0, 0 };
+    int fails = 0;
+    static double err[4000];
+    int ne = 0;
+    for (int trial = 0; trial < trials; ++trial) {
+        inst I;
+        make_instance(&g, central, &I);
+        cpose_pose P[8];
+        int n = cpose__gp3p_ex(I.pw, I.d, I.m, NULL, opts, P);
+        ck_assert_int_ge(n, 0);
+        ck_assert_int_le(n, 8);
+        for (int s = 0; s < n; ++s) {
+            ck_assert(cpose_mat3_is_rotation(P[s].R, 1e-9));
+            double e = pose_incidence(&I, &P[s]);
+            tu_worst_update(&wi, e);
+            ck_assert_double_le(e, 1e-9);
+        }
+        double b = best_error(&I, P, n);
+        if (b > 1e-6) ++fails;
+        else if (ne < 4000) err[ne++] = b;
+        if (central) ck_assert_int_eq(n % 2, 0); /* H and -H */
+    }
+    tu_worst_report(&wi);
+    ck_assert_int_le(fails, max_fail);
+    /* median of the best errors (insertion sort is fine for 4000) */
+    for (int i = 1; i < ne; ++i)
+        for (int j = i; j > 0 && err[j] < err[j - 1]; --j) { double t = err[j]; err[j] = err[j - 1]; err[j - 1] = t; }
+    ck_assert_int_gt(ne, 0);
+    ck_assert_double_le(err[ne / 2], med_tol);
+}
+
+START_TEST(test_full_random) { run_protocol(707, 3000, 0, 0u, 1, 1e-13); }
+END_TEST
+START_TEST(test_full_random_svd_nullspace) { run_protocol(708, 1000, 0, CPOSE__GP3P_SVD_NULLSPACE, 1, 1e-13); }
+END_TEST
+START_TEST(test_central) { run_protocol(709, 2000, 1, 0u, 1, 1e-13); }
+END_TEST
+START_TEST(test_full_random_pep14_full) { run_protocol(710, 1000, 0, CPOSE__GP3P_PEP14_FULL, 1, 1e-13); }
+END_TEST
+
+/* explicit PEP14 flag equals the default; the octic path solves the same instances */
+START_TEST(test_methods)
+{
+    tu_rng g;
+    tu_seed(&g, 808);
+    int fail_oct = 0;
+    for (int trial = 0; trial < 500; ++trial) {
+        inst I;
+        make_instance(&g, trial % 3 == 0, &I);
+        cpose_pose P0[8], P1[8], P2[8];
+        int n0 = cpose_gp3p(I.pw, I.d, I.m, P0);
+        int n1 = cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_PEP14, P1);
+        ck_assert_int_eq(n0, n1);
+        for (int s = 0; s < n0; ++s) {
+            int found = 0;
+            for (int s2 = 0; s2 < n1 && !found; ++s2)
+                found = tu_max_abs_diff(P0[s].R, P1[s2].R, 9) < 1e-9 && tu_max_abs_diff(P0[s].t, P1[s2].t, 3) < 1e-6;
+            ck_assert(found);
+        }
+        int n2 = cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_OCTIC, P2);
+        if (n2 == CPOSE_ERR_NOT_SUPPORTED) continue;
+        ck_assert_int_ge(n2, 0);
+        if (best_error(&I, P2, n2) > 1e-6) ++fail_oct;
+    }
+    ck_assert_int_le(fail_oct, 1);
+}
+END_TEST
+
+/* rays with FRONT_ONLY: every pose puts every point ahead, the ground truth is kept */
+START_TEST(test_rays_front_only)
+{
+    tu_rng g;
+    tu_seed(&g, 909);
+    int fails = 0, nall = 0, nfront = 0;
+    for (int trial = 0; trial < 1000; ++trial) {
+        inst I;
+        make_instance(&g, trial % 2, &I);
+        double dir[9]; /* non-unit directions are accepted */
+        for (int e = 0; e < 9; ++e) dir[e] = 3.0 * I.d[e];
+        cpose_pose P[8], Q[8];
+        int n = cpose_gp3p_rays(I.pw, I.x, dir, CPOSE_FRONT_ONLY, P);
+        int na = cpose_gp3p_rays(I.pw, I.x, dir, 0u, Q);
+        ck_assert_int_ge(n, 1);
+        ck_assert_int_le(n, na);
+        nall += na;
+        nfront += n;
+        for (int s = 0; s < n; ++s)
+            for (int i = 0; i < 3; ++i) {
+                double v[3];
+                for (int k = 0; k < 3; ++k)
+                    v[k] = P[s].R[3 * k] * I.pw[3 * i] + P[s].R[3 * k + 1] * I.pw[3 * i + 1] + P[s].R[3 * k + 2] * I.pw[3 * i + 2] +
+                           P[s].t[k] - I.x[3 * i + k];
+                ck_assert_double_gt(dot(v, I.d + 3 * i), 0.0);
+            }
+        if (best_error(&I, P, n) > 1e-6) ++fails;
+        if (trial % 2) ck_assert_int_le(n, 4); /* central: one of each +-H pair */
+    }
+    ck_assert_int_le(fails, 1);
+    ck_assert_int_lt(nfront, nall);
+}
+END_TEST
+
+/* the plane of the points through the world origin (Theorem 2's bad case) and extreme scales */
+START_TEST(test_plane_through_origin_and_scale)
+{
+    tu_rng g;
+    tu_seed(&g, 1001);
+    for (int trial = 0; trial < 300; ++trial) {
+        inst I;
+        make_instance(&g, trial % 3 == 0, &I);
+        /* move the world frame so that it lies on the plane of the points: origin at their centroid */
+        double c[3];
+        for (int k = 0; k < 3; ++k) c[k] = (I.pw[k] + I.pw[3 + k] + I.pw[6 + k]) / 3.0;
+        for (int i = 0; i < 3; ++i)
+            for (int k = 0; k < 3; ++k) I.pw[3 * i + k] -= c[k];
+        for (int k = 0; k < 3; ++k) /* t -> t + R c */
+            I.t[k] += I.R[3 * k] * c[0] + I.R[3 * k + 1] * c[1] + I.R[3 * k + 2] * c[2];
+        cpose_pose P[8];
+        int n = cpose_gp3p(I.pw, I.d, I.m, P);
+        ck_assert_int_ge(n, 1);
+        ck_assert_double_le(best_error(&I, P, n), 1e-9);
+        /* units of micrometres and of kilometres */
+        const double scales[2] = { 1e6, 1e-6 };
+        for (int si = 0; si < 2; ++si) {
+            inst J = I;
+            double sc = scales[si];
+            for (int e = 0; e < 9; ++e) { J.pw[e] *= sc; J.m[e] *= sc; J.x[e] *= sc; }
+            for (int k = 0; k < 3; ++k) J.t[k] *= sc;
+            n = cpose_gp3p(J.pw, J.d, J.m, P);
+            ck_assert_int_ge(n, 1);
+            double best = INFINITY;
+            for (int s = 0; s < n; ++s) {
+                double e = cpose_rotation_angle(P[s].R, J.R);
+                for (int k = 0; k < 3; ++k) e = fmax(e, fabs(P[s].t[k] - J.t[k]) / (500.0 * sc));
+                best = fmin(best, e);
+            }
+            ck_assert_double_le(best, 1e-9);
+        }
+    }
+}
+END_TEST
+
+/* translating the camera frame far away (large moments) does not hurt */
+START_TEST(test_far_camera_origin)
+{
+    tu_rng g;
+    tu_seed(&g, 1102);
+    for (int trial = 0; trial < 300; ++trial) {
+        inst I;
+        make_instance(&g, 0, &I);
+        const double sh[3] = { 1e5, -2e5, 3e5 };
+        for (int i = 0; i < 3; ++i) { /* camera coordinates shifted by sh: x += sh, t += sh */
+            for (int k = 0; k < 3; ++k) I.x[3 * i + k] += sh[k];
+            cross(I.x + 3 * i, I.d + 3 * i, I.m + 3 * i);
+        }
+        for (int k = 0; k < 3; ++k) I.t[k] += sh[k];
+        cpose_pose P[8];
+        int n = cpose_gp3p(I.pw, I.d, I.m, P);
+        ck_assert_int_ge(n, 1);
+        double best = INFINITY;
+        for (int s = 0; s < n; ++s) {
+            double e = cpose_rotation_angle(P[s].R, I.R);
+            for (int k = 0; k < 3; ++k) e = fmax(e, fabs(P[s].t[k] - I.t[k]) / 5e5);
+            best = fmin(best, e);
+        }
+        ck_assert_double_le(best, 1e-9);
+    }
+}
+END_TEST
+
+START_TEST(test_deterministic_and_batch)
+{
+    tu_rng g;
+    tu_seed(&g, 1203);
+    enum { NB = 40 };
+    static double pw[NB * 9], d[NB * 9], m[NB * 9];
+    static cpose_pose P[NB * 8];
+    int counts[NB];
+    for (int b = 0; b < NB; ++b) {
+        inst I;
+        make_instance(&g, b % 4 == 0, &I);
+        memcpy(pw + 9 * b, I.pw, sizeof I.pw);
+        memcpy(d + 9 * b, I.d, sizeof I.d);
+        memcpy(m + 9 * b, I.m, sizeof I.m);
+    }
+    d[9 * 5] = NAN; /* one bad problem in the batch */
+    ck_assert_int_eq(cpose_gp3p_batch(pw, d, m, NB, P, counts), CPOSE_OK);
+    for (int b = 0; b < NB; ++b) {
+        cpose_pose Q[8];
+        int n = cpose_gp3p(pw + 9 * b, d + 9 * b, m + 9 * b, Q);
+        ck_assert_int_eq(n, counts[b]);
+        if (b == 5) ck_assert_int_eq(n, CPOSE_ERR_NONFINITE);
+        for (int s = 0; s < n; ++s) ck_assert(memcmp(&Q[s], &P[8 * b + s], sizeof Q[s]) == 0); /* bitwise */
+    }
+    ck_assert_int_eq(cpose_gp3p_batch(NULL, d, m, NB, P, counts), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_batch(NULL, NULL, NULL, 0, NULL, counts), CPOSE_OK);
+}
+END_TEST
+
+START_TEST(test_degenerate_inputs)
+{
+    tu_rng g;
+    tu_seed(&g, 1304);
+    inst I;
+    make_instance(&g, 0, &I);
+    cpose_pose P[8];
+    double a[9], b[9];
+    ck_assert_int_eq(cpose_gp3p(NULL, I.d, I.m, P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p(I.pw, NULL, I.m, P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p(I.pw, I.d, NULL, P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p(I.pw, I.d, I.m, NULL), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, I.d, 64u, P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC, P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, NULL, I.d, 0u, P), CPOSE_ERR_INVALID_ARG);
+    /* non-finite */
+    memcpy(a, I.pw, sizeof a); a[4] = NAN;
+    ck_assert_int_eq(cpose_gp3p(a, I.d, I.m, P), CPOSE_ERR_NONFINITE);
+    memcpy(a, I.d, sizeof a); a[0] = INFINITY;
+    ck_assert_int_eq(cpose_gp3p(I.pw, a, I.m, P), CPOSE_ERR_NONFINITE);
+    memcpy(a, I.m, sizeof a); a[8] = -INFINITY;
+    ck_assert_int_eq(cpose_gp3p(I.pw, I.d, a, P), CPOSE_ERR_NONFINITE);
+    memcpy(a, I.x, sizeof a); a[2] = NAN;
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, a, I.d, 0u, P), CPOSE_ERR_NONFINITE);
+    /* coincident points */
+    memcpy(a, I.pw, sizeof a);
+    for (int k = 0; k < 3; ++k) a[3 + k] = a[k];
+    ck_assert_int_eq(cpose_gp3p(a, I.d, I.m, P), CPOSE_ERR_DEGENERATE);
+    for (int k = 0; k < 9; ++k) a[k] = 7.0;
+    ck_assert_int_eq(cpose_gp3p(a, I.d, I.m, P), CPOSE_ERR_DEGENERATE);
+    /* collinear points */
+    memcpy(a, I.pw, sizeof a);
+    for (int k = 0; k < 3; ++k) a[6 + k] = a[k] + 2.5 * (a[3 + k] - a[k]);
+    ck_assert_int_eq(cpose_gp3p(a, I.d, I.m, P), CPOSE_ERR_DEGENERATE);
+    /* zero direction */
+    memcpy(a, I.d, sizeof a);
+    a[3] = a[4] = a[5] = 0.0;
+    ck_assert_int_eq(cpose_gp3p(I.pw, a, I.m, P), CPOSE_ERR_DEGENERATE);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, a, 0u, P), CPOSE_ERR_DEGENERATE);
+    /* not a Plücker line: d . m != 0 */
+    memcpy(b, I.m, sizeof b);
+    for (int k = 0; k < 3; ++k) b[k] += 10.0 * I.d[k];
+    ck_assert_int_eq(cpose_gp3p(I.pw, I.d, b, P), CPOSE_ERR_DEGENERATE);
+    /* all three rays parallel */
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) a[3 * i + k] = I.d[k] * (i + 1);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, a, 0u, P), CPOSE_ERR_DEGENERATE);
+    /* the solver still works on the unmodified instance */
+    ck_assert_int_ge(cpose_gp3p(I.pw, I.d, I.m, P), 1);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("gp3p");
+    TCase *tc = tcase_create("gp3p");
+    tcase_set_timeout(tc, 120);
+    tcase_add_test(tc, test_nullspace);
+    tcase_add_test(tc, test_quadric_coeffs);
+    tcase_add_test(tc, test_pep14_fill);
+    tcase_add_test(tc, test_pep14_roots);
+    tcase_add_test(tc, test_pep14_contract);
+    tcase_add_test(tc, test_decomposition);
+    tcase_add_test(tc, test_full_random);
+    tcase_add_test(tc, test_full_random_svd_nullspace);
+    tcase_add_test(tc, test_central);
+    tcase_add_test(tc, test_full_random_pep14_full);
+    tcase_add_test(tc, test_methods);
+    tcase_add_test(tc, test_rays_front_only);
+    tcase_add_test(tc, test_plane_through_origin_and_scale);
+    tcase_add_test(tc, test_far_camera_origin);
+    tcase_add_test(tc, test_deterministic_and_batch);
+    tcase_add_test(tc, test_degenerate_inputs);
+    suite_add_tcase(s, tc);
+    return tu_run_suite(s);
+}

@@ -1,0 +1,417 @@
+/* libFuzzer harness: every function of include/cpose/relpose.h (normalize_points, essential_8pt,
+ * essential_7pt, relpose_from_essential, relpose_emmg, relpose_7pt, relpose_lin,
+ * relpose_algebraic_error).
+ * Valid instances: random relative pose (unit or tiny baseline), points in front of both cameras;
+ * fz_perturb() gives coincident points, planar or collinear scenes, pure rotation, NaN/Inf, ...
+ * Contract: count in range or a documented status; non-finite input fails (NONFINITE); on success
+ * every output is finite, R is a rotation, |t| = 1, E = [t]x R, essential matrices have singular
+ * values (1, 1, 0), res->cost is eta of res->E, res->status equals the return value, emmg never
+ * increases eta over its start, and on exact data the epipolar residual vanishes (8pt, from_essential,
+ * LIN, EMMG; for 7pt at least one of the solutions). */
+#include "fuzz_common.h"
+
+static const char *const names[] = {"normalize_points", "essential_8pt", "essential_7pt", "relpose_from_essential",
+                                    "relpose_emmg", "relpose_7pt", "relpose_lin", "relpose_algebraic_error"};
+enum { NENT = (int)(sizeof names / sizeof names[0]) };
+
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    (void)argc; (void)argv;
+    fz_setup(names, NENT);
+    return 0;
+}
+
+enum { NMAX = 300 };
+static double X1[3 * NMAX], X2[3 * NMAX];
+
+typedef struct {
+    double R[9], t[3], E[9];
+} rtruth;
+
+static void skew_mul(const double t[3], const double R[9], double E[9])
+{
+    for (int j = 0; j < 3; ++j) {
+        E[j] = -t[2] * R[3 + j] + t[1] * R[6 + j];
+        E[3 + j] = t[2] * R[j] - t[0] * R[6 + j];
+        E[6 + j] = -t[1] * R[j] + t[0] * R[3 + j];
+    }
+}
+
+/* kind: 0 general, 1 planar scene, 2 pure rotation (t = 0), 3 tiny baseline, 4 forward motion */
+static int make_data(fz_in *in, uint64_t *seed, size_t n, rtruth *T, int *inexact)
+{
+    *inexact = 0;
+    int kind = fz_u8(in) % 5;
+    double ang = fz_unif(seed) * 0.8;
+    double ax[3] = {fz_normal(seed), fz_normal(seed), fz_normal(seed)}, an = fz_norm3(ax);
+    if (an < 1e-9) { ax[0] = 1; an = 1; }
+    double q[4] = {cos(ang / 2), sin(ang / 2) * ax[0] / an, sin(ang / 2) * ax[1] / an, sin(ang / 2) * ax[2] / an};
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    double R[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                   2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                   2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)};
+    memcpy(T->R, R, sizeof R);
+    double tt[3] = {fz_normal(seed), fz_normal(seed), 0.3 * fz_normal(seed)};
+    if (kind == 4) { tt[0] *= 0.01; tt[1] *= 0.01; tt[2] = 1; }
+    double tn = fz_norm3(tt);
+    for (int k = 0; k < 3; ++k) T->t[k] = tt[k] / tn;
+    double base = kind == 2 ? 0.0 : (kind == 3 ? ldexp(1.0, -(fz_u8(in) % 50)) : 1.0);
+    double pn[3] = {0.2 * fz_normal(seed), 0.2 * fz_normal(seed), 1}, pd = 4 + fz_unif(seed);
+    for (size_t i = 0; i < n; ++i) {
+        double X[3], Y[3];
+        X[0] = 2 * fz_normal(seed);
+        X[1] = 2 * fz_normal(seed);
+        X[2] = 4 + 6 * fz_unif(seed);
+        if (kind == 1) X[2] = (pd - pn[0] * X[0] - pn[1] * X[1]) / pn[2];
+        for (int r = 0; r < 3; ++r) Y[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + base * T->t[r];
+        if (!(Y[2] > 0.5)) { Y[2] = fabs(Y[2]) + 0.5; *inexact = 1; } /* keep it in front (inexact datum) */
+        for (int k = 0; k < 3; ++k) { X1[3 * i + k] = X[k] / X[2]; X2[3 * i + k] = Y[k] / Y[2]; }
+    }
+    skew_mul(T->t, T->R, T->E);
+    return kind;
+}
+
+/* returns 1 when the data are exact (mode 3, general or planar or forward motion) */
+static int fill_data(fz_in *in, int mode, uint64_t *seed, size_t n, rtruth *T)
+{
+    int inexact;
+    int kind = make_data(in, seed, n, T, &inexact);
+    int exact = 0;
+    if (mode < 2) {
+        fz_fill(in, mode, X1, (int)(3 * n));
+        fz_fill(in, mode, X2, (int)(3 * n));
+    } else if (mode == 2 && n > 0) {
+        uint8_t w = fz_u8(in);
+        fz_perturb(in, (w & 1) ? X1 : X2, (int)n, 3);
+    } else {
+        exact = kind != 2 && kind != 3 && !inexact;
+    }
+    fz_track("x1", X1, (int)n, 3);
+    fz_track("x2", X2, (int)n, 3);
+    return exact;
+}
+
+static size_t pick_n(fz_in *in, size_t nmin)
+{
+    uint8_t b = fz_u8(in);
+    if (b < 16) return b % (nmin + 1);          /* too few (or exactly the minimum) */
+    if (b < 28) return 40 + (size_t)b * 9;      /* many */
+    return nmin + b % 24;
+}
+
+static double eta_of(const double E[9], size_t n, double *scale)
+{
+    double s = 0, sc = 0;
+    for (size_t i = 0; i < n; ++i) {
+        double v = 0;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) v += X2[3 * i + r] * E[3 * r + c] * X1[3 * i + c];
+        s += v * v;
+        double a = fz_norm3(X1 + 3 * i) * fz_norm3(X2 + 3 * i);
+        sc += a * a;
+    }
+    if (scale) *scale = sc;
+    return s;
+}
+
+/* worst |x2^T E x1| / (|x1| |x2| |E|) */
+static double epi_res(const double E[9], size_t n)
+{
+    double en = 0, w = 0;
+    for (int i = 0; i < 9; ++i) en += E[i] * E[i];
+    en = sqrt(en);
+    for (size_t i = 0; i < n; ++i) {
+        double v = 0;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) v += X2[3 * i + r] * E[3 * r + c] * X1[3 * i + c];
+        double d = fz_norm3(X1 + 3 * i) * fz_norm3(X2 + 3 * i) * en;
+        if (d > 0 && fabs(v) / d > w) w = fabs(v) / d;
+    }
+    return w;
+}
+
+/* singular values (1, 1, 0): |E|_F^2 = 2 and E E^T E = E */
+static void check_essential(const double E[9])
+{
+    FZ_REQUIRE(fz_finite(E, 9), "non-finite E");
+    double f = 0, EEt[9], M[9], d = 0;
+    for (int i = 0; i < 9; ++i) f += E[i] * E[i];
+    cpose_mat3_mul_nt(E, E, EEt);
+    cpose_mat3_mul(EEt, E, M);
+    for (int i = 0; i < 9; ++i) d = fmax(d, fabs(M[i] - E[i]));
+    FZ_REQUIRE(fabs(f - 2) <= 1e-9 && d <= 1e-9, "E not normalised essential: |E|^2 = %.17g, |E E^T E - E| = %.3e", f, d);
+}
+
+static void check_pose_unit(const double R[9], const double t[3])
+{
+    FZ_REQUIRE(fz_finite(R, 9) && fz_finite(t, 3), "non-finite pose");
+    fz_check_rotation(R);
+    FZ_REQUIRE(fabs(fz_norm3(t) - 1) <= 1e-9, "|t| = %.17g", fz_norm3(t));
+}
+
+/* Result struct of the estimators: on the manifold, E = [t]x R, cost = eta(E), status = return. */
+static void check_result(const cpose_relpose_result *res, int r, size_t n)
+{
+    FZ_REQUIRE(res->status == r, "res->status %d != return %d", res->status, r);
+    check_pose_unit(res->R, res->t);
+    double E[9], d = 0;
+    skew_mul(res->t, res->R, E);
+    for (int i = 0; i < 9; ++i) d = fmax(d, fabs(E[i] - res->E[i]));
+    FZ_REQUIRE(d <= 1e-9, "res->E != [t]x R (%.3e)", d);
+    double sc, eta = eta_of(res->E, n, &sc);
+    FZ_REQUIRE(isfinite(res->cost) && res->cost >= 0, "cost %g", res->cost);
+    double tol = 1e-9 * eta + 1e-12 * sc + 1e-300;
+    if (isfinite(sc)) FZ_REQUIRE(fabs(res->cost - eta) <= tol, "cost %.17g != eta(E) %.17g", res->cost, eta);
+}
+
+static int all_finite_data(size_t n) { return fz_finite(X1, (int)(3 * n)) && fz_finite(X2, (int)(3 * n)); }
+
+static int data_extreme(size_t n) { return fz_skip_extreme(X1, (int)(3 * n)) || fz_skip_extreme(X2, (int)(3 * n)); }
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fz_in in;
+    fz_init(&in, data, size);
+    int sel = fz_select(&in);
+    int mode = fz_u8(&in) & 3;
+    uint64_t seed = fz_u64(&in);
+    uint8_t nullsel = fz_u8(&in);
+    int null_arg = nullsel < 4 ? 1 + nullsel % 3 : 0;
+    rtruth T;
+    const double *a1 = null_arg == 1 ? NULL : X1, *a2 = null_arg == 2 ? NULL : X2;
+    static const int in_err[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_TOO_FEW_POINTS, CPOSE_ERR_NONFINITE,
+                                 CPOSE_ERR_DEGENERATE, 0};
+
+    switch (sel) {
+    case 0: { /* normalize_points */
+        size_t n = fz_u8(&in) % 40;
+        double K[9] = {500 + 100 * fz_unif(&seed), fz_normal(&seed), 320, 0, 500 + 100 * fz_unif(&seed), 240, 0, 0, 1};
+        if (mode < 2) fz_fill(&in, mode, K, 9);
+        else if (mode == 2) fz_perturb(&in, K, 3, 3);
+        static double P[2 * NMAX];
+        if (mode < 2) fz_fill(&in, mode, P, (int)(2 * n));
+        else for (size_t i = 0; i < 2 * n; ++i) P[i] = 640 * fz_unif(&seed);
+        fz_track("K", K, 3, 3);
+        fz_track("p", P, (int)n, 2);
+        int r = cpose_normalize_points(null_arg == 1 ? NULL : K, null_arg == 2 ? NULL : P, n, null_arg == 3 ? NULL : X1);
+        static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_SINGULAR, CPOSE_ERR_DEGENERATE, 0};
+        fz_check_ret(r, 0, 0, ok);
+        if (null_arg && (null_arg == 1 || n > 0)) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
+        if (!fz_finite(K, 9) || !fz_finite(P, (int)(2 * n))) { fz_nonfinite_ret(r); return 0; }
+        if (r < 0) return 0;
+        fz_ok_count[sel]++;
+        if (fz_skip_extreme(K, 9) || fz_skip_extreme(P, (int)(2 * n))) return 0;
+        FZ_REQUIRE(fz_finite(X1, (int)(3 * n)), "non-finite x");
+        double km = fz_maxabs(K, 9);
+        for (size_t i = 0; i < n; ++i) {
+            double y[3], want[3] = {P[2 * i], P[2 * i + 1], 1.0};
+            for (int rr = 0; rr < 3; ++rr) y[rr] = K[3 * rr] * X1[3 * i] + K[3 * rr + 1] * X1[3 * i + 1] + K[3 * rr + 2] * X1[3 * i + 2];
+            /* x ~ K^-1 (p, 1): K x proportional to (p, 1) */
+            double c[3];
+            fz_cross(y, want, c);
+            double rel = fz_norm3(c) / (fz_norm3(y) * fz_norm3(want) + 1e-300);
+            fz_note_res(rel);
+            (void)km;
+            FZ_REQUIRE(rel <= 1e-6, "K x not parallel to (p, 1): %.3e (point %zu)", rel, i);
+        }
+        return 0;
+    }
+    case 1: { /* 8pt */
+        size_t n = pick_n(&in, 8);
+        int exact = fill_data(&in, mode, &seed, n, &T);
+        double E[9];
+        int r = cpose_essential_8pt(a1, a2, n, null_arg == 3 ? NULL : E);
+        fz_check_ret(r, 1, 1, in_err);
+        if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
+        if (n < 8) { FZ_REQUIRE(r == CPOSE_ERR_TOO_FEW_POINTS, "n = %zu gave %d", n, r); return 0; }
+        if (!all_finite_data(n)) { fz_nonfinite_ret(r); return 0; }
+        if (r < 0) return 0;
+        fz_ok_count[sel]++;
+        if (data_extreme(n)) return 0;
+        check_essential(E);
+        if (exact) {
+            double e = epi_res(E, n);
+            fz_note_res(e);
+            FZ_REQUIRE(e <= 1e-6, "exact data: epipolar residual %.3e", e);
+        }
+        return 0;
+    }
+    case 2: { /* 7pt */
+        size_t n = 7;
+        int exact = fill_data(&in, mode, &seed, n, &T);
+        double E[3][9];
+        int r = cpose_essential_7pt(a1, a2, null_arg == 3 ? NULL : E);
+        static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, 0};
+        fz_check_ret(r, 0, 3, ok);
+        if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
+        if (!all_finite_data(n)) { fz_nonfinite_ret(r); return 0; }
+        if (r < 0) return 0;
+        fz_ok_count[sel]++;
+        if (data_extreme(n)) return 0;
+        double best = 1e300;
+        for (int q = 0; q < r; ++q) {
+            check_essential(E[q]);
+            double e = epi_res(E[q], n);
+            if (e < best) best = e;
+        }
+        if (exact) {
+            fz_note_res(best);
+            FZ_REQUIRE(r >= 1 && best <= 1e-6, "exact data: best epipolar residual of %d solutions %.3e", r, best);
+        }
+        return 0;
+    }
+    case 3: { /* from_essential */
+        size_t n = pick_n(&in, 1);
+        int exact = fill_data(&in, mode, &seed, n, &T);
+        double E[9];
+        if (mode < 2) fz_fill(&in, mode, E, 9);
+        else {
+            double lam = (fz_u8(&in) & 1 ? -1 : 1) * ldexp(1.0, (int)(int8_t)fz_u8(&in) % 60);
+            for (int i = 0; i < 9; ++i) E[i] = lam * T.E[i];
+            if (mode == 2 && (fz_u8(&in) & 1)) fz_perturb(&in, E, 3, 3);
+        }
+        fz_track("E", E, 3, 3);
+        cpose_pose P;
+        int r = cpose_relpose_from_essential(null_arg == 3 ? NULL : E, a1, a2, n, &P);
+        static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_TOO_FEW_POINTS, CPOSE_ERR_NONFINITE,
+                                 CPOSE_ERR_DEGENERATE, CPOSE_ERR_NO_SOLUTION, 0};
+        fz_check_ret(r, 1, (int)n, ok);
+        if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
+        if (n < 1) { FZ_REQUIRE(r == CPOSE_ERR_TOO_FEW_POINTS, "n = 0 gave %d", r); return 0; }
+        if (!all_finite_data(n) || !fz_finite(E, 9)) { fz_nonfinite_ret(r); return 0; }
+        if (r < 0) return 0;
+        fz_ok_count[sel]++;
+        if (data_extreme(n) || fz_skip_extreme(E, 9)) return 0;
+        check_pose_unit(P.R, P.t);
+        if (exact) { /* E exactly essential: [t]x R ~ E, and every point is in front */
+            double M[9];
+            skew_mul(P.t, P.R, M);
+            double e = epi_res(M, n);
+            fz_note_res(e);
+            FZ_REQUIRE(e <= 1e-6, "exact data: epipolar residual %.3e", e);
+            FZ_REQUIRE(r == (int)n, "exact data: %d of %zu points in front", r, n);
+        }
+        return 0;
+    }
+    case 4: { /* emmg */
+        size_t n = pick_n(&in, 7);
+        int exact = fill_data(&in, mode, &seed, n, &T);
+        cpose_pose init, *ip = NULL;
+        uint8_t ib = fz_u8(&in);
+        if (ib & 1) {
+            ip = &init;
+            memcpy(init.R, T.R, sizeof init.R);
+            memcpy(init.t, T.t, sizeof init.t);
+            if (ib & 2) { /* a perturbed start */
+                double Rn[9], Rp[9];
+                fz_rotation(&seed, Rn);
+                double f = ldexp(1.0, -(fz_u8(&in) % 30));
+                for (int i = 0; i < 9; ++i) Rp[i] = T.R[i] + f * (Rn[i] - (i % 4 == 0));
+                cpose_mat3_nearest_rotation(Rp, init.R);
+                for (int k = 0; k < 3; ++k) init.t[k] += f * fz_normal(&seed);
+            }
+            if (ib & 4) fz_fill(&in, 1, init.t, 3);
+            if ((ib & 24) == 24) fz_fill(&in, 1, init.R, 9);
+        }
+        cpose_relpose_options opt, *op = NULL;
+        uint8_t ob = fz_u8(&in);
+        if (ob & 1) {
+            op = &opt;
+            opt.max_iterations = (ob & 2) ? (int)(int8_t)fz_u8(&in) : 0;
+            opt.rel_tol = (ob & 4) ? fz_double(&in) : 0;
+            opt.flags = (ob & 8) ? fz_u8(&in) : 0u;
+        }
+        cpose_relpose_result res;
+        memset(&res, 0xA5, sizeof res);
+        int r = cpose_relpose_emmg(a1, a2, n, ip, op, null_arg == 3 ? NULL : &res);
+        static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_TOO_FEW_POINTS, CPOSE_ERR_NONFINITE,
+                                 CPOSE_ERR_DEGENERATE, CPOSE_ERR_NO_SOLUTION, CPOSE_ERR_NO_CONVERGENCE, 0};
+        fz_check_ret(r, 0, 0, ok);
+        if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
+        if (op && op->flags) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "flags %u gave %d", op->flags, r); return 0; }
+        int fin = all_finite_data(n) && (!ip || (fz_finite(ip->R, 9) && fz_finite(ip->t, 3)));
+        if (!fin) { FZ_REQUIRE(r < 0, "non-finite input gave success"); if (n >= 5) fz_nonfinite_ret(r); return 0; }
+        if (r < 0 && r != CPOSE_ERR_NO_CONVERGENCE && r != CPOSE_ERR_NO_SOLUTION) return 0;
+        fz_ok_count[sel]++;
+        if (data_extreme(n)) return 0;
+        check_result(&res, r, n);
+        if (ip) {
+            double Ei[9], tn = fz_norm3(ip->t), tu[3];
+            for (int k = 0; k < 3; ++k) tu[k] = ip->t[k] / tn;
+            skew_mul(tu, ip->R, Ei);
+            double sc, e0 = eta_of(Ei, n, &sc);
+            FZ_REQUIRE(res.cost <= e0 * (1 + 1e-9) + 1e-12 * sc, "eta increased: %.17g > start %.17g", res.cost, e0);
+        }
+        if (exact && r == 0 && !ip) {
+            double e = epi_res(res.E, n);
+            fz_note_res(e);
+            FZ_REQUIRE(e <= 1e-6, "exact data: epipolar residual %.3e", e);
+        }
+        return 0;
+    }
+    case 5: { /* relpose_7pt */
+        int exact = fill_data(&in, mode, &seed, 7, &T);
+        int rule = fz_u8(&in) % 4; /* 2, 3: invalid */
+        cpose_relpose_result res;
+        int r = cpose_relpose_7pt(a1, a2, rule, null_arg == 3 ? NULL : &res);
+        static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, CPOSE_ERR_NO_SOLUTION, 0};
+        fz_check_ret(r, 0, 0, ok);
+        if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
+        if (rule > 1) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG || (!all_finite_data(7) && r == CPOSE_ERR_NONFINITE), "rule %d gave %d", rule, r); return 0; }
+        if (!all_finite_data(7)) { fz_nonfinite_ret(r); return 0; }
+        if (r < 0) return 0;
+        fz_ok_count[sel]++;
+        if (data_extreme(7)) return 0;
+        check_result(&res, r, 7);
+        (void)exact; /* the chosen solution need not be the true one (up to 3 exist) */
+        return 0;
+    }
+    case 6: { /* relpose_lin */
+        size_t n = pick_n(&in, 7);
+        int exact = fill_data(&in, mode, &seed, n, &T);
+        cpose_relpose_result res;
+        int r = cpose_relpose_lin(a1, a2, n, null_arg == 3 ? NULL : &res);
+        static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_TOO_FEW_POINTS, CPOSE_ERR_NONFINITE,
+                                 CPOSE_ERR_DEGENERATE, CPOSE_ERR_NO_SOLUTION, 0};
+        fz_check_ret(r, 0, 0, ok);
+        if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
+        if (n < 7) { FZ_REQUIRE(r == CPOSE_ERR_TOO_FEW_POINTS, "n = %zu gave %d", n, r); return 0; }
+        if (!all_finite_data(n)) { fz_nonfinite_ret(r); return 0; }
+        if (r < 0) return 0;
+        fz_ok_count[sel]++;
+        if (data_extreme(n)) return 0;
+        check_result(&res, r, n);
+        if (exact && n >= 8) {
+            double e = epi_res(res.E, n);
+            fz_note_res(e);
+            FZ_REQUIRE(e <= 1e-6, "exact data: epipolar residual %.3e", e);
+        }
+        return 0;
+    }
+    default: { /* algebraic error */
+        size_t n = pick_n(&in, 1);
+        fill_data(&in, mode, &seed, n, &T);
+        double E[9], eta = -1;
+        if (mode < 2) fz_fill(&in, mode, E, 9);
+        else memcpy(E, T.E, sizeof E);
+        fz_track("E", E, 3, 3);
+        int r = cpose_relpose_algebraic_error(a1, a2, n, null_arg == 3 ? NULL : E, &eta);
+        static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_TOO_FEW_POINTS, 0};
+        fz_check_ret(r, 0, 0, ok);
+        if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG || (n == 0 && null_arg < 3), "NULL gave %d", r); return 0; }
+        if (!all_finite_data(n) || !fz_finite(E, 9)) { fz_nonfinite_ret(r); return 0; }
+        if (r < 0) return 0;
+        fz_ok_count[sel]++;
+        if (data_extreme(n) || fz_skip_extreme(E, 9)) return 0;
+        double sc, ref = eta_of(E, n, &sc);
+        if (!isfinite(ref)) return 0; /* overflowing squares: no reference */
+        FZ_REQUIRE(isfinite(eta) && eta >= 0, "eta %g", eta);
+        double em = fz_maxabs(E, 9);
+        FZ_REQUIRE(fabs(eta - ref) <= 1e-9 * ref + 1e-12 * sc * em * em * 9 + 1e-300, "eta %.17g vs %.17g", eta, ref);
+        return 0;
+    }
+    }
+}

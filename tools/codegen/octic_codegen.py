@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""Generate src/gp3p/quadrics_octic_generated.c: the hidden-variable octic of three quadrics.
+
+Three quadrics in (h, x, y) are first normalised (quadrics_octic.c) by the inverse of their 3x3
+matrix of pure quadratic coefficients in (x, y), which turns them into
+    E1 = x^2 + A1 x + B1 y + G1,  E2 = x y + A2 x + B2 y + G2,  E3 = y^2 + A3 x + B3 y + G3,
+with A_i, B_i linear and G_i quadratic in the hidden variable h:
+    A_i = e[i][0] + e[i][1] h,  B_i = e[i][2] + e[i][3] h,  G_i = e[i][4] + e[i][5] h + e[i][6] h^2.
+Multiplication by x and y is then closed on span{1, x, y} modulo (E1, E2, E3), and the two syzygies
+    L1 = x E2 - y E1,   L2 = y E2 - x E3     (reduced by E1..E3 to polynomials linear in x, y)
+together with L3 = y L1 (reduced) give three equations M(h) (1, x, y)^T = 0. det M(h) has degree
+exactly 8 in h (the degree bound is 8, and it is the monic eliminant of the system: checked below
+against a lexicographic Groebner basis on random rational systems), so its roots are the h of the 8
+solutions; x and y follow from the kernel of M(h). The choice y L1 matters: x L1 gives det == 0
+identically (checked below), y L1 and x L2 both give the eliminant.
+
+Emitted: cpose__octic_rows (entries of M as polynomials in h, degree <= 4) and cpose__octic_det
+(det M by a polynomial cross product, coefficients p[0..8] of h^0..h^8).
+Usage: octic_codegen.py --out PATH   (deterministic; about 5 s)
+"""
+import argparse
+import random
+import re
+
+import sympy as sp
+
+h, x, y = sp.symbols("h x y")
+E = sp.symbols("e0:3_0:7")
+e = [E[7 * i:7 * i + 7] for i in range(3)]
+
+
+def normalised(ev):
+    A = [ev[i][0] + ev[i][1] * h for i in range(3)]
+    B = [ev[i][2] + ev[i][3] * h for i in range(3)]
+    G = [ev[i][4] + ev[i][5] * h + ev[i][6] * h ** 2 for i in range(3)]
+    lead = [x ** 2, x * y, y ** 2]
+    return [lead[i] + A[i] * x + B[i] * y + G[i] for i in range(3)]
+
+
+def reduce_xy(p, Es):
+    """Replace x^2, xy, y^2 by their normal forms until p is linear in (x, y)."""
+    p = sp.expand(p)
+    tails = [sp.expand(Es[0] - x ** 2), sp.expand(Es[1] - x * y), sp.expand(Es[2] - y ** 2)]
+    while True:
+        P = sp.Poly(p, x, y)
+        if P.total_degree() <= 1:
+            return p
+        out = 0
+        for (i, j), co in P.terms():
+            if i + j <= 1:
+                out += co * x ** i * y ** j
+            elif i >= 2:
+                out -= co * x ** (i - 2) * y ** j * tails[0]
+            elif i == 1:
+                out -= co * y ** (j - 1) * tails[1]
+            else:
+                out -= co * y ** (j - 2) * tails[2]
+        p = sp.expand(out)
+
+
+def matrix_rows(ev, third="yL1"):
+    Es = normalised(ev)
+    L1 = reduce_xy(x * Es[1] - y * Es[0], Es)
+    L2 = reduce_xy(y * Es[1] - x * Es[2], Es)
+    L3 = reduce_xy((y if third in ("yL1",) else x) * (L1 if third in ("yL1", "xL1") else L2), Es)
+    rows = []
+    for L in (L1, L2, L3):
+        P = sp.Poly(L, x, y)
+        rows.append([sp.expand(P.coeff_monomial(m)) for m in (1, x, y)])
+    return rows
+
+
+def prove(n_trials=3):
+    """Degree 8 and equality with the eliminant on random rational systems (exact arithmetic)."""
+    rng = random.Random(20261212)
+    for _ in range(n_trials):
+        f = []
+        for _j in range(3):
+            co = [sp.Rational(rng.randint(-30, 30), rng.randint(1, 9)) for _k in range(10)]
+            mons = [h ** 2, x ** 2, y ** 2, h * x, h * y, x * y, h, x, y, 1]
+            f.append(sum(c * m for c, m in zip(co, mons)))
+        Q = sp.Matrix([[sp.Poly(fj, x, y).coeff_monomial(m) for m in (x ** 2, x * y, y ** 2)] for fj in f])
+        assert Q.det() != 0
+        En = [sp.expand(v) for v in Q.inv() * sp.Matrix(f)]
+        ev = []
+        for En_i in En:
+            P = sp.Poly(En_i - sp.Poly(En_i, x, y).coeff_monomial(1), x, y)
+            g = sp.Poly(sp.Poly(En_i, x, y).coeff_monomial(1), h)
+            ax = sp.Poly(P.coeff_monomial(x), h)
+            by = sp.Poly(P.coeff_monomial(y), h)
+            ev.append([ax.coeff_monomial(1), ax.coeff_monomial(h), by.coeff_monomial(1), by.coeff_monomial(h),
+                       g.coeff_monomial(1), g.coeff_monomial(h), g.coeff_monomial(h ** 2)])
+        G = sp.groebner(f, x, y, h, order="lex")
+        elim = [g for g in G.exprs if not g.has(x) and not g.has(y)]
+        assert len(elim) == 1
+        elim = sp.Poly(elim[0], h).monic()
+        assert elim.degree() == 8
+        for third, want in (("yL1", True), ("xL2", True), ("xL1", False)):
+            d = sp.Poly(sp.Matrix(matrix_rows(ev, third)).det(), h)
+            if want:
+                assert d.degree() == 8 and sp.expand(d.monic().as_expr() - elim.as_expr()) == 0, third
+            else:
+                assert d.is_zero, third
+
+
+def c_expr(expr):
+    s = sp.ccode(expr)
+    s = re.sub(r"pow\(([^(),]+), 2\)", r"\1*\1", s)
+    assert "pow" not in s
+    for i in range(3):
+        for j in range(7):
+            s = s.replace(f"e{i}_{j}", f"e[{i}][{j}]")
+    return s
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args()
+    prove()
+    rows = matrix_rows(e)
+    lines = []
+    lines.append("/* GENERATED by tools/codegen/octic_codegen.py -- do not edit */")
+    lines.append("/* Hidden-variable octic of three normalised quadrics (derivation in the generator's docstring).")
+    lines.append(" * Checked by the generator in exact arithmetic: det M(h) is the monic eliminant of degree 8. */")
+    lines.append('#include "gp3p_internal.h"')
+    lines.append("")
+    lines.append("/* M(h)[r][col] = sum_d rows[r][col][d] h^d, columns act on (1, x, y); rows L1, L2, y*L1. */")
+    lines.append("void cpose__octic_rows(const double e[3][7], double rows[3][3][5])")
+    lines.append("{")
+    degs = []
+    # common subexpressions over all entries
+    entries, flat = [], []
+    for r in range(3):
+        for c in range(3):
+            P = sp.Poly(rows[r][c], h)
+            assert P.degree() <= 4
+            for d in range(5):
+                flat.append(P.coeff_monomial(h ** d))
+                entries.append((r, c, d))
+            degs.append(P.degree())
+    reps, red = sp.cse(flat, symbols=sp.numbered_symbols("s"), optimizations="basic")
+    for sym, val in reps:
+        lines.append(f"    const double {sym} = {c_expr(val)};")
+    for (r, c, d), val in zip(entries, red):
+        lines.append(f"    rows[{r}][{c}][{d}] = {c_expr(val)};")
+    lines.append("}")
+    lines.append("")
+    deg = [degs[3 * r:3 * r + 3] for r in range(3)]
+    lines.append(f"/* Entry degrees in h: {deg}. det M = row0 . (row1 x row2), degree <= 8. */")
+    lines.append("void cpose__octic_det(const double rows[3][3][5], double p[9])")
+    lines.append("{")
+    lines.append("    double cr[3][9];")
+    # cross product components of rows 1 and 2, polynomial products unrolled
+    for comp, (j, k) in enumerate(((1, 2), (2, 0), (0, 1))):
+        terms = {}
+        for da in range(deg[1][j] + 1):
+            for db in range(deg[2][k] + 1):
+                terms.setdefault(da + db, []).append(f"+ rows[1][{j}][{da}] * rows[2][{k}][{db}]")
+        for da in range(deg[1][k] + 1):
+            for db in range(deg[2][j] + 1):
+                terms.setdefault(da + db, []).append(f"- rows[1][{k}][{da}] * rows[2][{j}][{db}]")
+        for d in range(max(terms) + 1):
+            s = " ".join(terms[d])
+            s = s[2:] if s.startswith("+ ") else "-" + s[2:]
+            lines.append(f"    cr[{comp}][{d}] = {s};")
+    cdeg = [max(deg[1][j] + deg[2][k], deg[1][k] + deg[2][j]) for (j, k) in ((1, 2), (2, 0), (0, 1))]
+    for d in range(9):
+        t = []
+        for comp in range(3):
+            for da in range(deg[0][comp] + 1):
+                db = d - da
+                if 0 <= db <= cdeg[comp]:
+                    t.append(f"rows[0][{comp}][{da}] * cr[{comp}][{db}]")
+        lines.append(f"    p[{d}] = {' + '.join(t) if t else '0.0'};")
+    lines.append("}")
+    with open(args.out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
