@@ -1,6 +1,6 @@
 /* cpose demo: the solvers on real data bundled in data/ (see data/README.md for formats).
  *
- *   cpose_demo [--data DIR] [--gp3p FILE.csv] [--relpose FILE.csv] [--homography FILE.csv]
+ *   cpose_demo [--data DIR] [--gp3p FILE.csv] [--relpose FILE.csv] [--homography DIR]
  *
  * Without file options it runs every bundled problem: a 3-camera rig posed by gP3P inside a small
  * deterministic RANSAC (VGG Model House, Merton College I), relative pose of real view pairs by
@@ -248,6 +248,142 @@ static int run_relpose_dir(const char *dir)
     return rc;
 }
 
+
+/* ---- chessboard homographies ----------------------------------------------------------------------- */
+
+typedef struct {
+    char image[64];
+    double src[54 * 3], dst[54 * 3]; /* board (bx, by, 1) and normalised image points */
+    size_t n;
+    double R[9], t[3];
+    int has_gt;
+} demo_board;
+
+/* corners.csv: image,corner,board_x,board_y,pixel_u,pixel_v,norm_x,norm_y; poses.csv: image,R(9),t(3). */
+static int read_boards(const char *dir, demo_board *b, int maxb)
+{
+    char path[4200], line[1024];
+    int nb = 0;
+    snprintf(path, sizeof path, "%.4000s/corners.csv", dir);
+    FILE *f = fopen(path, "r");
+    if (!f) { fprintf(stderr, "cannot open %s\n", path); return -1; }
+    while (fgets(line, sizeof line, f)) {
+        char name[64];
+        double v[7];
+        if (line[0] == '#' || sscanf(line, "%63[^,],%lf,%lf,%lf,%lf,%lf,%lf,%lf", name, &v[0], &v[1], &v[2],
+                                     &v[3], &v[4], &v[5], &v[6]) != 8)
+            continue;
+        int k = nb - 1;
+        if (k < 0 || strcmp(b[k].image, name) != 0) {
+            if (nb == maxb) break;
+            k = nb++;
+            memset(&b[k], 0, sizeof b[k]);
+            snprintf(b[k].image, sizeof b[k].image, "%s", name);
+        }
+        if (b[k].n == 54) continue;
+        double *s = b[k].src + 3 * b[k].n, *d = b[k].dst + 3 * b[k].n;
+        s[0] = v[1]; s[1] = v[2]; s[2] = 1.0;
+        d[0] = v[5]; d[1] = v[6]; d[2] = 1.0;
+        b[k].n++;
+    }
+    fclose(f);
+    snprintf(path, sizeof path, "%.4000s/poses.csv", dir);
+    f = fopen(path, "r");
+    if (!f) return nb;
+    while (fgets(line, sizeof line, f)) {
+        char name[64];
+        double v[12];
+        if (line[0] == '#' || sscanf(line, "%63[^,],%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", name, &v[0],
+                                     &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10],
+                                     &v[11]) != 13)
+            continue;
+        for (int k = 0; k < nb; ++k)
+            if (!strcmp(b[k].image, name)) {
+                memcpy(b[k].R, v, sizeof b[k].R);
+                memcpy(b[k].t, v + 9, sizeof b[k].t);
+                b[k].has_gt = 1;
+            }
+    }
+    fclose(f);
+    return nb;
+}
+
+/* Board pose from the board->image homography: the board plane Z = 0 passes through the board
+ * origin, so decompose in a frame shifted by one unit along the normal (points (bx, by, 1) on the
+ * plane Z = 1), then shift back: t = t' + R e3. Both signs of the DLT homography are tried and the
+ * pose with every corner in front of the camera is kept. */
+static int board_pose(const demo_board *b, cpose_pose *out)
+{
+    static const double plane[4] = {0, 0, 1, 1};
+    double H[9];
+    int st = cpose_homography_dlt(b->src, b->dst, b->n, H);
+    if (st < 0) return st;
+    for (int sign = 0; sign < 2; ++sign) {
+        cpose_pose P;
+        if (cpose_homography_decompose_known_plane(H, plane, &P) == 1) {
+            size_t front = 0;
+            for (size_t i = 0; i < b->n; ++i) {
+                double pc[3];
+                cpose_mat3_vec(P.R, b->src + 3 * i, pc);
+                front += pc[2] + P.t[2] > 0;
+            }
+            if (front == b->n) {
+                for (int k = 0; k < 3; ++k) P.t[k] += P.R[3 * k + 2];
+                *out = P;
+                return 1;
+            }
+        }
+        for (int k = 0; k < 9; ++k) H[k] = -H[k];
+    }
+    return CPOSE_ERR_NO_SOLUTION;
+}
+
+static int run_homography(const char *dir)
+{
+    demo_board *b = malloc(16 * sizeof *b);
+    int nb = b ? read_boards(dir, b, 16) : -1, rc = 0;
+    if (nb <= 0) { free(b); return -1; }
+    printf("known board plane: H by DLT (Hartley), pose by cpose_homography_decompose_known_plane\n");
+    for (int k = 0; k < nb; ++k) {
+        cpose_pose P;
+        double t0 = now_us();
+        int st = board_pose(&b[k], &P);
+        double us = now_us() - t0;
+        if (st < 0) { printf("  %-12s failed: %s\n", b[k].image, cpose_status_str(st)); rc = -1; continue; }
+        double dt[3];
+        for (int i = 0; i < 3; ++i) dt[i] = P.t[i] - b[k].t[i];
+        printf("  %-12s n=%zu  rot %.3f deg  transl %.2f mm (|t| = %.0f mm)  %.1f us\n", b[k].image, b[k].n,
+               b[k].has_gt ? rad2deg(cpose_rotation_angle(P.R, b[k].R)) : NAN,
+               b[k].has_gt ? 1e3 * cpose_vec3_norm(dt) : NAN, 1e3 * cpose_vec3_norm(b[k].t), us);
+    }
+    /* Two-view decomposition between the first two boards: the motion camera A -> camera B. */
+    if (nb >= 2 && b[0].has_gt && b[1].has_gt && b[0].n == b[1].n) {
+        const demo_board *A = &b[1], *B = &b[0];
+        double H[9], R12[9], t12[3], n1[3], d1;
+        cpose_homography_motion m[4];
+        int st = cpose_homography_dlt(A->dst, B->dst, A->n, H);
+        int nm = st < 0 ? st : cpose_homography_decompose(H, A->dst, B->dst, A->n, m);
+        cpose_mat3_mul_nt(B->R, A->R, R12);
+        double RtA[3];
+        cpose_mat3_vec(R12, A->t, RtA);
+        for (int i = 0; i < 3; ++i) { t12[i] = B->t[i] - RtA[i]; n1[i] = A->R[3 * i + 2]; }
+        d1 = cpose_vec3_dot(n1, A->t);
+        printf("two views %s -> %s: cpose_homography_decompose with points: %d solution(s)\n", A->image, B->image, nm);
+        for (int s = 0; s < nm; ++s) {
+            double td[3], nn = cpose_vec3_norm(n1);
+            for (int i = 0; i < 3; ++i) td[i] = t12[i] / d1;
+            double dtd[3];
+            for (int i = 0; i < 3; ++i) dtd[i] = m[s].t_over_d[i] - td[i];
+            double c = fabs(cpose_vec3_dot(m[s].normal, n1)) / nn;
+            printf("  #%d rot %.3f deg  |t/d - gt| %.4f (|t/d| = %.3f)  normal %.3f deg\n", s,
+                   rad2deg(cpose_rotation_angle(m[s].R, R12)), cpose_vec3_norm(dtd), cpose_vec3_norm(td),
+                   rad2deg(acos(c > 1 ? 1 : c)));
+        }
+    }
+    free(b);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     const char *data = "data", *gp3p_file = NULL, *relpose_file = NULL, *homog_file = NULL;
@@ -257,7 +393,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--relpose") && i + 1 < argc) relpose_file = argv[++i];
         else if (!strcmp(argv[i], "--homography") && i + 1 < argc) homog_file = argv[++i];
         else {
-            fprintf(stderr, "usage: %s [--data DIR] [--gp3p FILE] [--relpose FILE] [--homography FILE]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--data DIR] [--gp3p FILE] [--relpose FILE] [--homography DIR]\n", argv[0]);
             return 2;
         }
     }
@@ -267,7 +403,7 @@ int main(int argc, char **argv)
     if (gp3p_file || relpose_file || homog_file) {
         if (gp3p_file) rc |= run_gp3p(gp3p_file, gp3p_file) != 0;
         if (relpose_file) rc |= run_relpose(relpose_file, "user pair") != 0;
-        (void)homog_file;
+        if (homog_file) rc |= run_homography(homog_file) != 0;
         return rc;
     }
     print_rule();
@@ -283,5 +419,10 @@ int main(int argc, char **argv)
     print_rule();
     snprintf(path, sizeof path, "%s/vgg", data);
     rc |= run_relpose_dir(path) != 0;
+    print_rule();
+    printf("Planar homography: OpenCV sample chessboard (left*.jpg), 9x6 corners\n");
+    print_rule();
+    snprintf(path, sizeof path, "%s/chessboard", data);
+    rc |= run_homography(path) != 0;
     return rc;
 }
