@@ -36,6 +36,7 @@ include(GNUInstallDirs)
 
 # ---- the core: libm only -------------------------------------------------
 file(GLOB CPOSE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*/*.c)
+list(FILTER CPOSE_SOURCES EXCLUDE REGEX "/src/lapacke/")  # optional backend: its own library below
 file(GLOB CPOSE_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/cpose/*.h)
 
 # One object library, two archives: static and shared share the compiled objects (PIC).
@@ -93,6 +94,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cposeConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cposeConfig.cmake ${PROJECT_BINARY_DIR}/cposeConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cpose)
+# Relocatable .pc: the prefix is derived from the file's own location, so `cmake --install --prefix`
+# to any directory gives a working pkg-config file.
+file(RELATIVE_PATH CPOSE_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(${PROJECT_SOURCE_DIR}/cmake/cpose.pc.in ${PROJECT_BINARY_DIR}/cpose.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/cpose.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
