@@ -59,7 +59,8 @@ int cpose_homography_decompose(const double H[9], const double *x1, const double
  *  - An inexact H gives the rotation closest to H on the plane (orthogonal Procrustes, closed form).
  *  - CPOSE_ERR_DEGENERATE: pi_bar = 0; pi_0 = 0 (plane through the source origin: eq. 4 undefined);
  *    ||H||_F / lambda > 1e8 (plane nearly through the origin, |t| / |dist| huge: R would keep fewer
- *    than half the digits; move the origin off the plane); H maps the plane to a line or point.
+ *    than half the digits; move the origin off the plane); H maps the plane to a line or point;
+ *    |pi_0| / |pi_bar| or t overflows.
  *    CPOSE_ERR_NONFINITE: NaN/Inf in H or plane; CPOSE_ERR_INVALID_ARG: NULL. */
 int cpose_homography_decompose_known_plane(const double H[9], const double plane[4], cpose_pose *out);
 

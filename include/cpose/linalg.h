@@ -3,7 +3,8 @@
  * All matrices are row-major. "V" outputs hold eigen/singular vectors as COLUMNS:
  * V[i*n + j] is component i of vector j. Symmetric eigenvalues are returned in
  * ascending order (as LAPACK dsyev). Functions that can fail return a cpose_status:
- * CPOSE_ERR_INVALID_ARG (NULL, size out of range), CPOSE_ERR_NONFINITE (NaN/Inf input),
+ * CPOSE_ERR_INVALID_ARG (NULL, size out of range), CPOSE_ERR_NONFINITE (NaN/Inf input, or
+ * eigen/singular values that overflow because the entries are within a small factor of DBL_MAX),
  * CPOSE_ERR_SINGULAR, CPOSE_ERR_NO_CONVERGENCE. Nothing allocates; inputs are scaled internally,
  * so any finite input works without overflow.
  * Accuracy figures measured against LAPACKE are in the README (tests/c/test_linalg*.c).
@@ -36,7 +37,7 @@ void cpose_mat3_mul_nt(const double A[9], const double B[9], double C[9]); /* C 
 void cpose_mat3_vec(const double A[9], const double x[3], double y[3]);    /* y = A x */
 void cpose_mat3_transpose(const double A[9], double At[9]);
 double cpose_mat3_det(const double A[9]);
-int cpose_mat3_inv(const double A[9], double Ainv[9]);        /* CPOSE_ERR_SINGULAR if |det| tiny relative to |A|^3 */
+int cpose_mat3_inv(const double A[9], double Ainv[9]);        /* CPOSE_ERR_SINGULAR if |det| tiny relative to |A|^3 (or the inverse overflows) */
 /* Max |R^T R - I| entry and det(R); returns 1 if R is a rotation within tol, else 0. */
 int cpose_mat3_is_rotation(const double R[9], double tol);
 /* Geodesic angle (rad) between two rotations, accurate also for tiny angles (atan2 form). */

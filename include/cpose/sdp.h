@@ -25,7 +25,8 @@ typedef struct {
     double gap_tol;        /* certified when relative gap <= gap_tol; <= 0: 1e-6 */
     int max_iterations;    /* cap for the SDP iterations; <= 0: default */
     int full_sdp;          /* nonzero: skip the fast path */
-    int use_lapacke;       /* nonzero: LAPACKE eigen backend (CPOSE_ERR_NOT_SUPPORTED if not built) */
+    int use_lapacke;       /* nonzero: LAPACKE eigen backend; the core is libm-only and returns
+                              CPOSE_ERR_NOT_SUPPORTED (no backend is wired in this version) */
 } cpose_sdp_options;
 
 typedef struct {
@@ -38,6 +39,17 @@ typedef struct {
     double dual_residual;
 } cpose_sdp_report;
 
+/* Global minimiser (R, t) of eta with a certificate. x1, x2: n x 3 normalised homogeneous points,
+ * n >= 7. opt may be NULL (defaults), rep may be NULL. No allocation for any n (one streaming pass
+ * over the points, then O(1)). Returns CPOSE_OK with res filled (the four-fold ambiguity resolved by
+ * cheirality) and rep->certified telling whether the gap reached gap_tol (an uncertified answer is
+ * still the best point found, with a valid but looser lower bound); or a negative status:
+ * INVALID_ARG (NULL, gap_tol >= 1 or NaN), TOO_FEW_POINTS, NONFINITE, DEGENERATE, NOT_SUPPORTED.
+ * rep->lower_bound is rigorous up to the rounding of one 30 x 30 eigenvalue computation; when eta is
+ * below its rounding floor (noise-free data) lower_bound = 0, gap = 0 and certified = 1.
+ * rep->iterations counts all iterations (local refinement, certificate, first-order SDP);
+ * rep->primal_residual: sum of |class sums| of the multiplier matrix Q(alpha) (0 for an exact
+ * zero polynomial); rep->dual_residual: max(0, -lambda_min) of the scaled Z = P / eta - S + Q. */
 int cpose_relpose_sdp(const double *x1, const double *x2, size_t n,
                       const cpose_sdp_options *opt, cpose_relpose_result *res, cpose_sdp_report *rep);
 

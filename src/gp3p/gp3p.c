@@ -13,17 +13,25 @@
  *    plane through the origin the ranks of M and N look normal but H p = R p + t no longer determines
  *    t, and every solution is wrong.) The camera frame is moved to the least-squares nearest point of
  *    the three lines (the origin itself for central data, m = 0, so F4 = 0 stays exact) and scaled by
- *    the same s, so that moments and H are O(1).
+ *    the same s, so that moments are O(1). (Moving it further, to near the points, makes H = O(1)
+ *    for far points and improves their median error 20x, but loses more near-double roots in the
+ *    eigenproblem: tried and rejected, see tools/bench/results/gp3p.md.)
  *  - Parametrisation of null(N). The paper scales each basis vector e_i of null(N) so that its 10th
  *    entry is 1 and sets f_i = e_i - e_4 (eqs. 21-24). An SVD basis has arbitrary 10th entries, often
  *    tiny, so this divides by them and then subtracts nearly equal large vectors: F1..F3 become huge
- *    and nearly dependent, and C0 of the eigenproblem gets condition numbers of 1e7-1e12 (the true root
- *    is lost on ~8 % of instances in our Python replica). Instead we rotate the orthonormal basis
- *    E = [e1..e4] by the Householder reflection that maps its 10th row w to |w| e4: the first three
- *    columns then have 10th entry exactly 0 and are an orthonormal basis of null(M) (the homogeneous
- *    solutions), the fourth scaled to 10th entry 1 is the minimum-norm solution of M vec(H) = w
- *    (orthogonal to F1..F3). So (a, b, c) -> H is an isometry onto the solution plane: the quadrics
- *    carry the conditioning of the geometry and nothing from an arbitrary basis choice.
+ *    and nearly dependent. Measured in a numpy replica (400 instances of the paper's protocol): cond(C0)
+ *    of the eigenproblem has median 1.2e5, 90th percentile 1e8, 99th 9e11, and the literal method loses
+ *    the true root on 9.3 % of instances. The best parametrisation is the isometric one: F1..F3 an
+ *    orthonormal basis of null(M) (the homogeneous solutions, 10th entry 0) and F4 the minimum-norm
+ *    solution of M vec(H) = w (10th entry 1, orthogonal to F1..F3), so (a, b, c) -> H is an isometry
+ *    onto the affine solution set and the quadrics carry the conditioning of the geometry only
+ *    (cond(C0): median 1.1e2, 99th percentile 3.3e4 for the closed-form basis below; 0 lost roots in
+ *    1e5 with the polish). From any
+ *    orthonormal basis E = [e1..e4] of null(N) (cpose_nullspace) it is obtained by the Householder
+ *    reflection mapping the 10th row w of E to |w| e4; by default it is computed directly from the
+ *    closed-form null space of Sec. V-A3 (cpose__gp3p_nullspace_fast: Gram-Schmidt of the three
+ *    homogeneous generators, then of the particular one), which is 10x cheaper than the SVD and as
+ *    accurate (median rotation error 1.1e-15 vs 1.8e-15). A fixed choice: no randomness.
  *  - Eq. 30 as printed drops transposes; the coefficients are k1 = |F1 q|^2, k4 = 2 (F1 q).(F2 q), ...,
  *    k10 = |F4 q|^2 - |q|^2 (i.e. q^T (F1^T F2 + F2^T F1) q), verified symbolically by the generator.
  *    Each quadric is divided by |q|^2 so the three have the same scale.
@@ -52,6 +60,7 @@ enum { GP3P_MAX_SOL = 8 };
 #define GP3P_RANK 1e-11       /* sigma_6 / sigma_1 of N */
 #define GP3P_ROT_TOL 1e-9
 #define GP3P_INC_TOL 1e-9     /* incidence distance / (s + |p_c - o|) */
+#define GP3P_REFINE_ABOVE 1e-13 /* pose Gauss-Newton when the algebraic pose is worse than this */
 
 static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
@@ -148,12 +157,13 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
         } else {
             for (int r = 0; r < 3; ++r) f->o[r] = b[r] / 3.0;
         }
+    }
+    if (!central)
         for (int i = 0; i < 3; ++i) {
             double od[3];
             cross3(f->o, f->d + 3 * i, od);
             for (int k = 0; k < 3; ++k) f->m[3 * i + k] = (f->m[3 * i + k] - od[k]) / f->s;
         }
-    }
     return CPOSE_OK;
 }
 
@@ -301,6 +311,92 @@ static double incidence_residual(const cpose__gp3p_frame *f, const double R[9], 
     return worst;
 }
 
+/* Solve the 6x6 SPD system A x = b in place by Cholesky; returns 0 if A is not (numerically) SPD. */
+static int chol6(double A[36], double b[6])
+{
+    for (int j = 0; j < 6; ++j) {
+        double s = A[6 * j + j];
+        for (int k = 0; k < j; ++k) s -= A[6 * j + k] * A[6 * j + k];
+        if (!(s > 0.0)) return 0;
+        double l = sqrt(s);
+        A[6 * j + j] = l;
+        for (int i = j + 1; i < 6; ++i) {
+            double t = A[6 * i + j];
+            for (int k = 0; k < j; ++k) t -= A[6 * i + k] * A[6 * j + k];
+            A[6 * i + j] = t / l;
+        }
+    }
+    for (int i = 0; i < 6; ++i) {
+        double t = b[i];
+        for (int k = 0; k < i; ++k) t -= A[6 * i + k] * b[k];
+        b[i] = t / A[6 * i + i];
+    }
+    for (int i = 5; i >= 0; --i) {
+        double t = b[i];
+        for (int k = i + 1; k < 6; ++k) t -= A[6 * k + i] * b[k];
+        b[i] = t / A[6 * i + i];
+    }
+    return 1;
+}
+
+/* Gauss-Newton on the pose itself: the nine incidence residuals r_i = d_i × (R p_i + t) + m_i
+ * (normalised frames) in (omega, delta), R <- exp([omega]x) R, t <- t + delta. The minimal problem has
+ * an exact zero-residual solution, so this converges quadratically from the homography's pose. Run
+ * only when the algebraic pose is not already at rounding level: ill-conditioned instances (nearly
+ * collinear points, points far away relative to their spread) lose digits in the quadrics and in H,
+ * not in the incidences, and this recovers them (e.g. nearly collinear points, 1e-5 of the spread off
+ * the line: 82 % of the trials lost to the validation before, none after). Steps that do not reduce
+ * the residual are rejected. Returns the final relative incidence residual. */
+static double refine_pose(const cpose__gp3p_frame *f, double R[9], double t[3], double res)
+{
+    for (int it = 0; it < 4 && res > 8.0 * DBL_EPSILON; ++it) {
+        double JtJ[36] = { 0 }, Jtr[6] = { 0 };
+        for (int i = 0; i < 3; ++i) {
+            const double *d = f->d + 3 * i;
+            double q[3], pc[3], r[3];
+            mat3_vec(R, f->p + 3 * i, q); /* R p_i */
+            for (int k = 0; k < 3; ++k) pc[k] = q[k] + t[k];
+            cross3(d, pc, r);
+            for (int k = 0; k < 3; ++k) r[k] += f->m[3 * i + k];
+            /* J = [ D [q]x^T ... ] : d(r)/d(omega) = D (omega × q)' = -D [q]x, d(r)/d(delta) = D */
+            double D[9], Qx[9], J[3][6];
+            cpose_mat3_skew(d, D);
+            cpose_mat3_skew(q, Qx);
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) {
+                    double s = 0.0;
+                    for (int c = 0; c < 3; ++c) s -= D[3 * a + c] * Qx[3 * c + b];
+                    J[a][b] = s;
+                    J[a][3 + b] = D[3 * a + b];
+                }
+            for (int a = 0; a < 6; ++a) {
+                for (int b = 0; b < 6; ++b) JtJ[6 * a + b] += J[0][a] * J[0][b] + J[1][a] * J[1][b] + J[2][a] * J[2][b];
+                Jtr[a] += J[0][a] * r[0] + J[1][a] * r[1] + J[2][a] * r[2];
+            }
+        }
+        double step[6];
+        for (int a = 0; a < 6; ++a) step[a] = -Jtr[a];
+        if (!chol6(JtJ, step)) break;
+        /* R' = exp([omega]x) R (Rodrigues), t' = t + delta */
+        double w[3] = { step[0], step[1], step[2] };
+        double th = sqrt(dot3(w, w)), W[9], E[9], Rn[9], tn[3];
+        cpose_mat3_skew(w, W);
+        double sa = th > 1e-8 ? sin(th) / th : 1.0 - th * th / 6.0;
+        double cb = th > 1e-8 ? (1.0 - cos(th)) / (th * th) : 0.5 - th * th / 24.0;
+        double W2[9];
+        cpose_mat3_mul(W, W, W2);
+        for (int e = 0; e < 9; ++e) E[e] = (e % 4 == 0 ? 1.0 : 0.0) + sa * W[e] + cb * W2[e];
+        cpose_mat3_mul(E, R, Rn);
+        for (int k = 0; k < 3; ++k) tn[k] = t[k] + step[3 + k];
+        double rn = incidence_residual(f, Rn, tn);
+        if (!(rn < res)) break;
+        for (int e = 0; e < 9; ++e) R[e] = Rn[e];
+        for (int k = 0; k < 3; ++k) t[k] = tn[k];
+        res = rn;
+    }
+    return res;
+}
+
 typedef int (*gp3p_root_finder)(const double k[3][10], double sol[][3], int max_sol);
 
 /* The whole solver; origins (may be NULL) only for the FRONT_ONLY test in the caller's frame. */
@@ -332,7 +428,9 @@ static int gp3p_solve(const double pw[9], const double dirs[9], const double mom
         cpose_pose P;
         if (cpose_homography_decompose_known_plane(H, plane, &P) != 1) continue;
         if (!cpose_mat3_is_rotation(P.R, GP3P_ROT_TOL)) continue;
-        if (!(incidence_residual(&f, P.R, P.t) <= GP3P_INC_TOL)) continue;
+        double res = incidence_residual(&f, P.R, P.t);
+        if (!(res <= GP3P_REFINE_ABOVE)) res = refine_pose(&f, P.R, P.t, res);
+        if (!(res <= GP3P_INC_TOL)) continue;
         /* back to the caller's frames: (p_c - o) / s = R ((p - c) / s + n) + t' */
         cpose_pose out;
         double Rc[3], Rn[3];

@@ -22,24 +22,27 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
+#include <string.h>
 
 #include <cpose/gp3p.h>
 
 /* Gauss-Newton on the three distance equations, written as
  *   (l_i - l_j)^2 + 2 d_ij l_i l_j = s_ij,   d_ij = 1 - c_ij = |f_i - f_j|^2 / 2,
  * which has no cancellation for narrow fields of view (c_ij -> 1, where l_i^2 + l_j^2 - 2 c l_i l_j
- * loses log10(1 / d) digits); returns the final relative residual. */
-static double refine_depths(double l[3], const double d[3], const double s[3])
+ * loses log10(1 / d) digits). Returns 2 if the relative residual reached 4e-16, 1 if it is <= 1e-10,
+ * 0 otherwise. */
+static int refine_depths(double l[3], const double d[3], const double s[3])
 {
     /* d = (d12, d13, d23), s = (s12, s13, s23) */
-    double res = 0.0;
-    for (int it = 0; it < 6; ++it) {
+    double r0, r1, r2;
+    for (int it = 0;; ++it) {
         const double u01 = l[0] - l[1], u02 = l[0] - l[2], u12 = l[1] - l[2];
-        const double r0 = u01 * u01 + 2.0 * d[0] * l[0] * l[1] - s[0];
-        const double r1 = u02 * u02 + 2.0 * d[1] * l[0] * l[2] - s[1];
-        const double r2 = u12 * u12 + 2.0 * d[2] * l[1] * l[2] - s[2];
-        res = fmax(fabs(r0) / s[0], fmax(fabs(r1) / s[1], fabs(r2) / s[2]));
-        if (res <= 4e-16 || it == 5)
+        r0 = u01 * u01 + 2.0 * d[0] * l[0] * l[1] - s[0];
+        r1 = u02 * u02 + 2.0 * d[1] * l[0] * l[2] - s[1];
+        r2 = u12 * u12 + 2.0 * d[2] * l[1] * l[2] - s[2];
+        /* until the residual is at rounding (normally after one step from the algebraic depths) */
+        if (it == 5 || (fabs(r0) <= 4e-16 * s[0] && fabs(r1) <= 4e-16 * s[1] && fabs(r2) <= 4e-16 * s[2]))
             break;
         /* J / 2 = [[a, b, 0], [cc, 0, e], [0, f, g]], l_i - c l_j = (l_i - l_j) + d l_j */
         const double a = u01 + d[0] * l[1], b = -u01 + d[0] * l[0];
@@ -55,7 +58,36 @@ static double refine_depths(double l[3], const double d[3], const double s[3])
         const double d2 = (cc * f * r0 - a * f * r1 - b * cc * r2) * k;
         l[0] -= d0, l[1] -= d1, l[2] -= d2;
     }
-    return res;
+    if (fabs(r0) <= 4e-16 * s[0] && fabs(r1) <= 4e-16 * s[1] && fabs(r2) <= 4e-16 * s[2])
+        return 2;
+    return fabs(r0) <= 1e-10 * s[0] && fabs(r1) <= 1e-10 * s[1] && fabs(r2) <= 1e-10 * s[2];
+}
+
+#define MAXD(x, y) ((x) > (y) ? (x) : (y))
+
+static int all_finite(const double *v, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+/* Cube root by bit-level initial guess (exponent / 3) and Newton steps: a few multiplies instead of
+ * a libm call. */
+static double fast_cbrt(double v)
+{
+    if (v == 0.0)
+        return 0.0;
+    const double a = fabs(v);
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    bits = bits / 3u + 0x2a9f7893782da1ceULL;
+    double y;
+    memcpy(&y, &bits, sizeof y);
+    for (int i = 0; i < 3; ++i) /* 5 % -> 3e-3 -> 6e-6 -> 4e-11; the caller's Newton step finishes */
+        y = y - (y * y * y - a) / (3.0 * y * y);
+    return copysign(y, v);
 }
 
 /* Real roots of x^3 + a x^2 + b x + c (1 or 3), each polished by Newton. */
@@ -68,17 +100,18 @@ static int cubic_roots(double a, double b, double c, double x[3])
     int n;
     if (disc >= 0.0) {
         /* one real root (Cardano without cancellation) */
-        const double u = cbrt(-half_q - copysign(sqrt(disc), half_q));
+        const double u = fast_cbrt(-half_q - copysign(sqrt(disc), half_q));
         x[0] = (u != 0.0 ? u - p3 / u : 0.0) - a3;
         n = 1;
     } else {
         /* three real roots: the largest from the trigonometric form, the others by deflation */
         const double r = sqrt(-p3);
-        const double cphi = fmax(-1.0, fmin(1.0, -half_q / (r * r * r)));
+        double cphi = -half_q / (r * r * r);
+        cphi = cphi > 1.0 ? 1.0 : (cphi < -1.0 ? -1.0 : cphi);
         x[0] = 2.0 * r * cos(acos(cphi) / 3.0) - a3;
         n = 1;
     }
-    for (int k = 0; k < 2; ++k) {
+    { /* one Newton step: quadratic convergence, 4e-11 -> rounding */
         const double f = ((x[0] + a) * x[0] + b) * x[0] + c;
         const double df = (3.0 * x[0] + 2.0 * a) * x[0] + b;
         if (df != 0.0)
@@ -98,95 +131,86 @@ static int cubic_roots(double a, double b, double c, double x[3])
     return n;
 }
 
-static int all_finite(const double *v, int n)
-{
-    for (int i = 0; i < n; ++i)
-        if (!isfinite(v[i]))
-            return 0;
-    return 1;
-}
-
 int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose poses[4])
 {
     if (!points_world || !bearings || !poses)
         return CPOSE_ERR_INVALID_ARG;
-    if (!all_finite(points_world, 9) || !all_finite(bearings, 9))
-        return CPOSE_ERR_NONFINITE;
     const double *X = points_world;
 
-    /* unit bearings; zero or parallel bearings are degenerate */
+    /* unit bearings; zero bearings are degenerate */
     double f[3][3];
     for (int i = 0; i < 3; ++i) {
         const double *b = bearings + 3 * i;
-        const double n2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2];
-        if (!(n2 > 0.0) || !isfinite(n2))
-            return CPOSE_ERR_DEGENERATE;
-        const double inv = 1.0 / sqrt(n2);
+        double n2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2], m = 1.0;
+        if (!(n2 > 1e-280 && n2 < 1e280)) {
+            /* NaN/Inf land here (so no separate pass over the inputs); finite but huge or tiny
+             * bearings are rescaled first */
+            if (!all_finite(b, 3))
+                return CPOSE_ERR_NONFINITE;
+            m = MAXD(fabs(b[0]), MAXD(fabs(b[1]), fabs(b[2])));
+            if (!(m > 0.0))
+                return CPOSE_ERR_DEGENERATE;
+            m = 1.0 / m;
+            n2 = (b[0] * m) * (b[0] * m) + (b[1] * m) * (b[1] * m) + (b[2] * m) * (b[2] * m);
+        }
+        const double inv = m / sqrt(n2);
         f[i][0] = b[0] * inv, f[i][1] = b[1] * inv, f[i][2] = b[2] * inv;
     }
-    /* c = (c12, c13, c23): cosines; s: squared world distances (indices 12, 13, 23) */
-    double c[3], s[3];
-    c[0] = f[0][0] * f[1][0] + f[0][1] * f[1][1] + f[0][2] * f[1][2];
-    c[1] = f[0][0] * f[2][0] + f[0][1] * f[2][1] + f[0][2] * f[2][2];
-    c[2] = f[1][0] * f[2][0] + f[1][1] * f[2][1] + f[1][2] * f[2][2];
-    /* 1 - c_ij = |f_i - f_j|^2 / 2 exactly for unit vectors, without the cancellation of 1 - c */
-    double dd[3];
+    /* d_ij = 1 - c_ij = |f_i - f_j|^2 / 2 (exact for unit vectors, no cancellation for narrow fields
+     * of view); c_ij = 1 - d_ij; index order 12, 13, 23 */
+    double dd[3], c[3], w[3];
     {
         static const int pr[3][2] = {{0, 1}, {0, 2}, {1, 2}};
         for (int q = 0; q < 3; ++q) {
             const double *fa = f[pr[q][0]], *fb = f[pr[q][1]];
             const double x = fa[0] - fb[0], y = fa[1] - fb[1], z = fa[2] - fb[2];
             dd[q] = 0.5 * (x * x + y * y + z * z);
+            c[q] = 1.0 - dd[q];
+            w[q] = dd[q] * (2.0 - dd[q]); /* 1 - c^2 = |f_i x f_j|^2 */
         }
     }
-    /* |f_i x f_j|^2 = (1 - c)(1 + c): below 1e-20 the rays are parallel to rounding */
-    if (dd[0] * (2.0 - dd[0]) <= 1e-20 || dd[1] * (2.0 - dd[1]) <= 1e-20 || dd[2] * (2.0 - dd[2]) <= 1e-20)
+    /* below 1e-20 the rays are parallel (or opposite) to rounding */
+    if (w[0] <= 1e-20 || w[1] <= 1e-20 || w[2] <= 1e-20)
         return CPOSE_ERR_DEGENERATE;
 
-    double e12[3], e13[3], e23[3];
-    for (int k = 0; k < 3; ++k) {
-        e12[k] = X[3 + k] - X[k];
-        e13[k] = X[6 + k] - X[k];
-        e23[k] = X[6 + k] - X[3 + k];
-    }
-    /* work in units of the largest edge component: no overflow/underflow for any finite scene */
-    double sc = 0.0;
+    /* world edges in units of their largest component (no overflow/underflow for any finite scene) */
+    double e12[3], e13[3], e23[3], s[3];
     for (int k = 0; k < 3; ++k)
-        sc = fmax(sc, fmax(fabs(e12[k]), fabs(e13[k])));
-    if (!(sc > 0.0) || !isfinite(sc))
-        return !(sc > 0.0) ? CPOSE_ERR_DEGENERATE : CPOSE_ERR_NONFINITE;
+        e12[k] = X[3 + k] - X[k], e13[k] = X[6 + k] - X[k];
+    double sc = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        sc = MAXD(sc, fabs(e12[k]));
+        sc = MAXD(sc, fabs(e13[k]));
+    }
+    if (!(sc > 0.0 && sc < INFINITY)) /* NaN/Inf inputs (a NaN may also show up below) */
+        return !all_finite(X, 9) || sc > 0.0 ? CPOSE_ERR_NONFINITE : CPOSE_ERR_DEGENERATE;
     {
         const double isc = 1.0 / sc;
-        for (int k = 0; k < 3; ++k)
-            e12[k] *= isc, e13[k] *= isc, e23[k] *= isc;
+        for (int k = 0; k < 3; ++k) {
+            e12[k] *= isc, e13[k] *= isc;
+            e23[k] = e13[k] - e12[k];
+        }
     }
     s[0] = e12[0] * e12[0] + e12[1] * e12[1] + e12[2] * e12[2];
     s[1] = e13[0] * e13[0] + e13[1] * e13[1] + e13[2] * e13[2];
     s[2] = e23[0] * e23[0] + e23[1] * e23[1] + e23[2] * e23[2];
-    double nw[3] = {e12[1] * e13[2] - e12[2] * e13[1], e12[2] * e13[0] - e12[0] * e13[2],
-                    e12[0] * e13[1] - e12[1] * e13[0]};
+    const double nw[3] = {e12[1] * e13[2] - e12[2] * e13[1], e12[2] * e13[0] - e12[0] * e13[2],
+                          e12[0] * e13[1] - e12[1] * e13[0]};
     const double area2 = nw[0] * nw[0] + nw[1] * nw[1] + nw[2] * nw[2];
     /* coincident points give s = 0; collinear ones a cross product that is zero to rounding */
     if (!(s[0] > 0.0) || !(s[1] > 0.0) || !(s[2] > 0.0) || !(area2 > 1e-20 * s[0] * s[1]))
-        return CPOSE_ERR_DEGENERATE;
+        return all_finite(X, 9) ? CPOSE_ERR_DEGENERATE : CPOSE_ERR_NONFINITE;
 
     /* the two conics (symmetric, stored as 11 12 13 22 23 33) */
     const double D1[6] = {s[2], -s[2] * c[0], 0.0, s[2] - s[0], s[0] * c[2], -s[0]};
     const double D2[6] = {s[2], 0.0, -s[2] * c[1], -s[1], s[1] * c[2], s[2] - s[1]};
-    /* det(D1 + g D2) = c0 + c1 g + c2 g^2 + c3 g^3 via adjugates */
-    double A1[6], A2[6];
-    A1[0] = D1[3] * D1[5] - D1[4] * D1[4], A1[1] = D1[2] * D1[4] - D1[1] * D1[5];
-    A1[2] = D1[1] * D1[4] - D1[2] * D1[3], A1[3] = D1[0] * D1[5] - D1[2] * D1[2];
-    A1[4] = D1[1] * D1[2] - D1[0] * D1[4], A1[5] = D1[0] * D1[3] - D1[1] * D1[1];
-    A2[0] = D2[3] * D2[5] - D2[4] * D2[4], A2[1] = D2[2] * D2[4] - D2[1] * D2[5];
-    A2[2] = D2[1] * D2[4] - D2[2] * D2[3], A2[3] = D2[0] * D2[5] - D2[2] * D2[2];
-    A2[4] = D2[1] * D2[2] - D2[0] * D2[4], A2[5] = D2[0] * D2[3] - D2[1] * D2[1];
-    const double k0 = D1[0] * A1[0] + D1[1] * A1[1] + D1[2] * A1[2];
-    const double k3 = D2[0] * A2[0] + D2[1] * A2[1] + D2[2] * A2[2];
-    const double k1 = A1[0] * D2[0] + A1[3] * D2[3] + A1[5] * D2[5] +
-                      2.0 * (A1[1] * D2[1] + A1[2] * D2[2] + A1[4] * D2[4]);
-    const double k2 = A2[0] * D1[0] + A2[3] * D1[3] + A2[5] * D1[5] +
-                      2.0 * (A2[1] * D1[1] + A2[2] * D1[2] + A2[4] * D1[4]);
+    /* det(D1 + g D2) = -s23 (k0 + k1 g + k2 g^2 + k3 g^3), expanded and factored by sympy, written
+     * with 1 - c^2 = w and 1 - c12 c13 c23 from the d_ij (accurate for narrow fields of view) */
+    const double e3 = dd[0] + dd[1] + dd[2] - dd[0] * dd[1] - dd[0] * dd[2] - dd[1] * dd[2] + dd[0] * dd[1] * dd[2];
+    const double k0 = s[0] * (s[2] * w[0] - s[0] * w[2]);
+    const double k3 = s[1] * (s[2] * w[1] - s[1] * w[2]);
+    const double k1 = 2.0 * s[0] * s[2] * e3 - w[0] * s[2] * (s[2] - s[1]) - w[2] * s[0] * (s[0] + 2.0 * s[1]);
+    const double k2 = 2.0 * s[1] * s[2] * e3 - w[1] * s[2] * (s[2] - s[0]) - w[2] * s[1] * (s[1] + 2.0 * s[0]);
 
     /* real degenerate members D0 = w1 D1 + w2 D2: roots of the cubic in g = w2 / w1 when
      * |k3| >= |k0| (monic, |constant| <= 1), else in 1 / g (reversed). When both end coefficients
@@ -195,18 +219,18 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
     double W[4][2] = {{0.0, 0.0}};
     int ng = 0;
     {
-        const double kmax = fmax(fmax(fabs(k0), fabs(k1)), fmax(fabs(k2), fabs(k3)));
+        const double kmax = MAXD(MAXD(fabs(k0), fabs(k1)), MAXD(fabs(k2), fabs(k3)));
         const double tiny = 1e-13 * kmax;
         if (!(kmax > 0.0))
             return 0; /* D1 + g D2 singular for every g: the pencil is degenerate */
         if (fabs(k0) <= tiny && fabs(k3) <= tiny) {
             W[0][0] = 1.0, W[0][1] = 0.0;
             W[1][0] = 0.0, W[1][1] = 1.0;
-            ng = 2;
             if (fabs(k2) >= fabs(k1))
-                W[2][0] = 1.0, W[2][1] = -k1 / k2, ng = 3;
+                W[2][0] = 1.0, W[2][1] = -k1 / k2;
             else
-                W[2][0] = -k2 / k1, W[2][1] = 1.0, ng = 3;
+                W[2][0] = -k2 / k1, W[2][1] = 1.0;
+            ng = 3;
         } else {
             const int rev = fabs(k3) < fabs(k0);
             double g[3];
@@ -215,17 +239,19 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
                 W[ng][0] = rev ? g[r] : 1.0, W[ng][1] = rev ? 1.0 : g[r];
         }
     }
-    double D[6], best_q = 0.0, best_w1 = 1.0, best_w2 = 0.0;
+    /* the best-conditioned indefinite member: largest -s1 s2 / |D0|_F^2 */
+    double D[6] = {0}, best_q = 0.0, best_w1 = 1.0, best_w2 = 0.0;
     for (int r = 0; r < ng; ++r) {
         const double w1 = W[r][0], w2 = W[r][1];
-        double T[6], f2 = 0.0;
-        for (int i = 0; i < 6; ++i)
-            T[i] = w1 * D1[i] + w2 * D2[i];
-        for (int i = 0; i < 6; ++i)
-            f2 += T[i] * T[i] * ((i == 0 || i == 3 || i == 5) ? 1.0 : 2.0);
+        const double T[6] = {w1 * D1[0] + w2 * D2[0], w1 * D1[1], w2 * D2[2], w1 * D1[3] + w2 * D2[3],
+                             w1 * D1[4] + w2 * D2[4], w1 * D1[5] + w2 * D2[5]};
         /* sum of principal 2x2 minors = s1 s2 (product of the nonzero eigenvalues) */
         const double ms = T[0] * T[3] - T[1] * T[1] + T[0] * T[5] - T[2] * T[2] + T[3] * T[5] - T[4] * T[4];
-        const double q = -ms / f2;
+        double q = -ms;
+        if (ng > 1) { /* a choice to make: compare scale-free */
+            const double f2 = T[0] * T[0] + T[3] * T[3] + T[5] * T[5] + 2.0 * (T[1] * T[1] + T[2] * T[2] + T[4] * T[4]);
+            q /= f2;
+        }
         if (q > best_q) {
             best_q = q, best_w1 = w1, best_w2 = w2;
             for (int i = 0; i < 6; ++i)
@@ -235,49 +261,37 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
     if (!(best_q > 0.0))
         return 0; /* no real line pair: no real solution */
 
-    /* singular point n of D0 (largest column of its adjugate) */
-    double adj[6];
-    adj[0] = D[3] * D[5] - D[4] * D[4], adj[1] = D[2] * D[4] - D[1] * D[5];
-    adj[2] = D[1] * D[4] - D[2] * D[3], adj[3] = D[0] * D[5] - D[2] * D[2];
-    adj[4] = D[1] * D[2] - D[0] * D[4], adj[5] = D[0] * D[3] - D[1] * D[1];
-    /* adj = s1 s2 n n^T: the column with the largest |diagonal| is the best estimate of n */
+    /* singular point n of D0: adj(D0) = s1 s2 n n^T, its column with the largest |diagonal| */
+    const double ad0 = D[3] * D[5] - D[4] * D[4], ad3 = D[0] * D[5] - D[2] * D[2], ad5 = D[0] * D[3] - D[1] * D[1];
     double n[3];
-    int kk = 0;
-    if (fabs(adj[3]) > fabs(adj[0]))
-        kk = 1;
-    if (fabs(adj[5]) > fabs(kk ? adj[3] : adj[0]))
-        kk = 2;
-    if (kk == 0)
-        n[0] = adj[0], n[1] = adj[1], n[2] = adj[2];
-    else if (kk == 1)
-        n[0] = adj[1], n[1] = adj[3], n[2] = adj[4];
+    int kk;
+    if (fabs(ad0) >= fabs(ad3) && fabs(ad0) >= fabs(ad5))
+        kk = 0, n[0] = ad0, n[1] = D[2] * D[4] - D[1] * D[5], n[2] = D[1] * D[4] - D[2] * D[3];
+    else if (fabs(ad3) >= fabs(ad5))
+        kk = 1, n[0] = D[2] * D[4] - D[1] * D[5], n[1] = ad3, n[2] = D[1] * D[2] - D[0] * D[4];
     else
-        n[0] = adj[2], n[1] = adj[4], n[2] = adj[5];
-    /* basis (e_i, e_j, n), k = kk: the quadratic form on (alpha, beta) is D's (i, j) block */
+        kk = 2, n[0] = D[1] * D[4] - D[2] * D[3], n[1] = D[1] * D[2] - D[0] * D[4], n[2] = ad5;
+    /* basis (e_i, e_j, n): the form on (alpha, beta) is D0's (i, j) block; alpha = u . Lambda,
+     * beta = v . Lambda with u = e_i - (n_i / n_k) e_k, v = e_j - (n_j / n_k) e_k */
     static const int oth[3][2] = {{1, 2}, {0, 2}, {0, 1}};
-    const int ii = oth[kk][0], jj = oth[kk][1];
     static const int sidx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    const int ii = oth[kk][0], jj = oth[kk][1];
     const double A = D[sidx[ii][ii]], B = D[sidx[ii][jj]], C = D[sidx[jj][jj]];
     const double disc = B * B - A * C;
     if (!(disc > 0.0))
         return 0;
+    /* the two lines (A u + g v) . Lambda = 0 and (g u + C v) . Lambda = 0, g = B + sign(B) sqrt(disc):
+     * A a^2 + 2 B a b + C b^2 = (A a + g b)(g a + C b) / g, no cancellation */
     const double gg = B + copysign(sqrt(disc), B);
-    /* dual vectors: alpha = u . Lambda, beta = v . Lambda */
-    double u[3] = {0, 0, 0}, v[3] = {0, 0, 0};
-    u[ii] = 1.0, u[kk] = -n[ii] / n[kk];
-    v[jj] = 1.0, v[kk] = -n[jj] / n[kk];
+    const double ui = -n[ii] / n[kk], vj = -n[jj] / n[kk];
     double lines[2][3];
-    for (int m = 0; m < 3; ++m) {
-        lines[0][m] = A * u[m] + gg * v[m];
-        lines[1][m] = gg * u[m] + C * v[m];
-    }
+    lines[0][ii] = A, lines[0][jj] = gg, lines[0][kk] = A * ui + gg * vj;
+    lines[1][ii] = gg, lines[1][jj] = C, lines[1][kk] = gg * ui + C * vj;
 
     /* conic to intersect the lines with: on the line pair w1 D1 = -w2 D2, so the restricted forms
-     * agree up to a factor; the one with the smaller weighted norm |w_i| |D_i| loses least to
-     * cancellation (the other one is the near-degenerate part of D0). */
-    const double n1 = D1[0] * D1[0] + D1[3] * D1[3] + D1[5] * D1[5] + 2.0 * (D1[1] * D1[1] + D1[4] * D1[4]);
-    const double n2 = D2[0] * D2[0] + D2[3] * D2[3] + D2[5] * D2[5] + 2.0 * (D2[2] * D2[2] + D2[4] * D2[4]);
-    const double *E = (best_w1 * best_w1 * n1 < best_w2 * best_w2 * n2) ? D1 : D2;
+     * agree up to a factor; the one with the smaller weight |w_i| loses least to cancellation (the
+     * other one is the near-degenerate part of D0). */
+    const double *E = fabs(best_w1) < fabs(best_w2) ? D1 : D2; /* |D1| ~ |D2| ~ s^2 */
 
     /* world frame B_w (rows: unit edge 12, in-plane normal, plane normal) */
     const double inv12 = 1.0 / sqrt(s[0]), invA = 1.0 / sqrt(area2);
@@ -290,12 +304,14 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
     double xc[3];
     for (int m = 0; m < 3; ++m)
         xc[m] = (X[m] + X[3 + m] + X[6 + m]) * (1.0 / 3.0);
+    const double ssum = s[0] + s[1] + s[2];
 
     int count = 0;
     double found[4][3];
     for (int li = 0; li < 2; ++li) {
         const double *l = lines[li];
-        /* parametrise the plane l . Lambda = 0 by the two coordinates other than its largest */
+        /* the plane l . Lambda = 0 by the two coordinates other than its largest, mm:
+         * g1 = e_pi + a1 e_mm, g2 = e_pj + a2 e_mm */
         int mm = 0;
         if (fabs(l[1]) > fabs(l[0]))
             mm = 1;
@@ -304,18 +320,13 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
         if (!(fabs(l[mm]) > 0.0))
             continue;
         const int pi = oth[mm][0], pj = oth[mm][1];
-        double g1[3] = {0, 0, 0}, g2[3] = {0, 0, 0};
-        g1[pi] = 1.0, g1[mm] = -l[pi] / l[mm];
-        g2[pj] = 1.0, g2[mm] = -l[pj] / l[mm];
-        /* restricted quadratic form of E: a x^2 + 2 b x y + cq y^2 */
-        double Eg1[3], Eg2[3];
-        for (int r = 0; r < 3; ++r) {
-            Eg1[r] = E[sidx[r][0]] * g1[0] + E[sidx[r][1]] * g1[1] + E[sidx[r][2]] * g1[2];
-            Eg2[r] = E[sidx[r][0]] * g2[0] + E[sidx[r][1]] * g2[1] + E[sidx[r][2]] * g2[2];
-        }
-        const double qa = g1[0] * Eg1[0] + g1[1] * Eg1[1] + g1[2] * Eg1[2];
-        const double qb = g1[0] * Eg2[0] + g1[1] * Eg2[1] + g1[2] * Eg2[2];
-        const double qc = g2[0] * Eg2[0] + g2[1] * Eg2[1] + g2[2] * Eg2[2];
+        const double a1 = -l[pi] / l[mm], a2 = -l[pj] / l[mm];
+        /* restricted form of E: qa x^2 + 2 qb x y + qc y^2 (sparse g1, g2) */
+        const double Epp = E[sidx[pi][pi]], Epq = E[sidx[pi][pj]], Eqq = E[sidx[pj][pj]];
+        const double Epm = E[sidx[pi][mm]], Eqm = E[sidx[pj][mm]], Emm = E[sidx[mm][mm]];
+        const double qa = Epp + a1 * (2.0 * Epm + a1 * Emm);
+        const double qb = Epq + a1 * Eqm + a2 * Epm + a1 * a2 * Emm;
+        const double qc = Eqq + a2 * (2.0 * Eqm + a2 * Emm);
         double qd = qb * qb - qa * qc;
         if (qd < 0.0) {
             /* the line meets the conic in complex points, unless it is tangent to rounding: then the
@@ -325,26 +336,27 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
             qd = 0.0;
         }
         const double qg = qb + copysign(sqrt(qd), qb);
-        /* (qa x + qg y)(qg x + qc y) = qg (form): roots (x, y) = (qg, -qa) and (qc, -qg) */
+        /* (qa x + qg y)(qg x + qc y) = qg * form: roots (x, y) = (qg, -qa) and (qc, -qg) */
         const double xy[2][2] = {{qg, -qa}, {qc, -qg}};
         for (int sI = 0; sI < 2; ++sI) {
             double L[3];
-            for (int m = 0; m < 3; ++m)
-                L[m] = xy[sI][0] * g1[m] + xy[sI][1] * g2[m];
+            L[pi] = xy[sI][0], L[pj] = xy[sI][1], L[mm] = a1 * xy[sI][0] + a2 * xy[sI][1];
+            /* the +- pair: only the sign that puts all three points in front can be kept */
+            if (!((L[0] > 0.0 && L[1] > 0.0 && L[2] > 0.0) || (L[0] < 0.0 && L[1] < 0.0 && L[2] < 0.0)))
+                continue;
             /* scale from the distances: sum_ij L^T M_ij L = (s12 + s13 + s23) / kappa^2 */
-            const double mq = 2.0 * (L[0] * L[0] + L[1] * L[1] + L[2] * L[2]) -
-                              2.0 * (c[0] * L[0] * L[1] + c[1] * L[0] * L[2] + c[2] * L[1] * L[2]);
+            const double mq = 2.0 * (L[0] * L[0] + L[1] * L[1] + L[2] * L[2] -
+                                     (c[0] * L[0] * L[1] + c[1] * L[0] * L[2] + c[2] * L[1] * L[2]));
             if (!(mq > 0.0))
                 continue;
-            double kap = sqrt((s[0] + s[1] + s[2]) / mq);
-            /* the +- pair: keep the sign that puts the points in front */
-            if (L[0] + L[1] + L[2] < 0.0)
+            double kap = sqrt(ssum / mq);
+            if (L[0] < 0.0)
                 kap = -kap;
             double lam[3] = {kap * L[0], kap * L[1], kap * L[2]};
             if (!(lam[0] > 0.0 && lam[1] > 0.0 && lam[2] > 0.0))
                 continue;
-            const double res = refine_depths(lam, dd, s);
-            if (!(res <= 1e-10) || !(lam[0] > 0.0 && lam[1] > 0.0 && lam[2] > 0.0))
+            const int conv = refine_depths(lam, dd, s);
+            if (!conv || !(lam[0] > 0.0 && lam[1] > 0.0 && lam[2] > 0.0))
                 continue;
             int dup = 0;
             for (int o = 0; o < count && !dup; ++o)
@@ -354,8 +366,9 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
                 continue;
             found[count][0] = lam[0], found[count][1] = lam[1], found[count][2] = lam[2];
 
-            /* camera frame B_c from P_i = l_i f_i, built like B_w (its own norms, so R is a
-             * rotation to rounding whatever the residual) */
+            /* camera frame B_c from P_i = l_i f_i, built like B_w. With the distances reproduced to
+             * rounding (conv == 2) |P2 - P1| is the world edge, whose norm is reused; the normal is
+             * normalised by its own (the area of a thin triangle is less accurate than its edges). */
             double P[3][3];
             for (int i = 0; i < 3; ++i)
                 for (int m = 0; m < 3; ++m)
@@ -367,7 +380,7 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
             bc[2][1] = c12[2] * c13[0] - c12[0] * c13[2];
             bc[2][2] = c12[0] * c13[1] - c12[1] * c13[0];
             {
-                const double i1 = 1.0 / sqrt(c12[0] * c12[0] + c12[1] * c12[1] + c12[2] * c12[2]);
+                const double i1 = conv == 2 ? inv12 : 1.0 / sqrt(c12[0] * c12[0] + c12[1] * c12[1] + c12[2] * c12[2]);
                 const double i3 = 1.0 / sqrt(bc[2][0] * bc[2][0] + bc[2][1] * bc[2][1] + bc[2][2] * bc[2][2]);
                 for (int m = 0; m < 3; ++m)
                     bc[0][m] = c12[m] * i1, bc[2][m] *= i3;

@@ -37,6 +37,9 @@
 
 #include "gp3p_internal.h"
 
+/* max without libm's NaN handling (a call): every use has ordered operands or treats NaN as "fail" */
+#define MAXD(x, y) ((x) > (y) ? (x) : (y))
+
 enum { OCT_DEG = 8 };
 
 /* Coefficient positions in k[j][.] (gp3p_internal.h): a^2 b^2 c^2 ab ac bc a b c 1. */
@@ -49,8 +52,17 @@ static int cross_idx(int u, int v)
 static double horner(const double *c, int n, double x)
 {
     double v = c[n];
-    for (int i = n - 1; i >= 0; --i)
-        v = v * x + c[i];
+    switch (n) { /* unrolled: the degree is at most 8, and the loop overhead doubled the cost */
+    case 8: v = v * x + c[7]; /* fall through */
+    case 7: v = v * x + c[6]; /* fall through */
+    case 6: v = v * x + c[5]; /* fall through */
+    case 5: v = v * x + c[4]; /* fall through */
+    case 4: v = v * x + c[3]; /* fall through */
+    case 3: v = v * x + c[2]; /* fall through */
+    case 2: v = v * x + c[1]; /* fall through */
+    case 1: v = v * x + c[0]; /* fall through */
+    default: break;
+    }
     return v;
 }
 
@@ -60,7 +72,7 @@ static double normalise_poly(double *c, int *n)
 {
     double m = 0.0;
     for (int i = 0; i <= *n; ++i)
-        m = fmax(m, fabs(c[i]));
+        m = MAXD(m, fabs(c[i]));
     if (m == 0.0 || !isfinite(m))
         return m;
     for (int i = 0; i <= *n; ++i)
@@ -70,21 +82,25 @@ static double normalise_poly(double *c, int *n)
     return m;
 }
 
-/* The root of c (degree n) in the bracket [lo, hi] with c(lo) c(hi) < 0: Newton safeguarded by
- * bisection. Stops when the step is at rounding level or |c(x)| is below its own rounding bound
- * (further steps would only follow noise). */
-static double bracketed_root(const double *c, int n, double lo, double hi, double flo)
+/* The root of c (degree n) in the bracket [lo, hi] with c(lo) c(hi) < 0: Newton from the regula falsi
+ * point, safeguarded by bisection. Stops when the step is at rounding level or |c(x)| is below the
+ * rounding bound of its evaluation (further steps would only follow noise). */
+static double bracketed_root(const double *c, int n, double lo, double hi, double flo, double fhi)
 {
-    double x = 0.5 * (lo + hi);
-    for (int it = 0; it < 60; ++it) {
-        const double ax = fabs(x);
-        double f = c[n], df = 0.0, bnd = fabs(c[n]);
-        for (int i = n - 1; i >= 0; --i) {
-            df = df * x + f;
-            f = f * x + c[i];
-            bnd = bnd * ax + fabs(c[i]);
-        }
-        if (fabs(f) <= 4.0 * DBL_EPSILON * bnd)
+    double x = lo - flo * (hi - lo) / (fhi - flo);
+    if (!(x > lo && x < hi))
+        x = 0.5 * (lo + hi);
+    double bnd = fabs(c[n]);
+    for (int i = n - 1; i >= 0; --i)
+        bnd = bnd * fabs(x) + fabs(c[i]);
+    bnd *= 4.0 * DBL_EPSILON;
+    /* derivative coefficients, so both values are unrolled Horner passes */
+    double dc[OCT_DEG];
+    for (int i = 1; i <= n; ++i)
+        dc[i - 1] = i * c[i];
+    for (int it = 0; it < 50; ++it) {
+        const double f = horner(c, n, x), df = horner(dc, n - 1, x);
+        if (fabs(f) <= bnd)
             return x;
         if ((f < 0.0) == (flo < 0.0))
             lo = x;
@@ -95,7 +111,7 @@ static double bracketed_root(const double *c, int n, double lo, double hi, doubl
             xn = 0.5 * (lo + hi); /* Newton left the bracket (or df = 0): bisect */
         const double step = fabs(xn - x);
         x = xn;
-        if (step <= 2.0 * DBL_EPSILON * fabs(x) || hi - lo <= 2.0 * DBL_EPSILON * fabs(x) || step < 1e-300)
+        if (step <= 2.0 * DBL_EPSILON * fabs(x) || step < 1e-300)
             break;
     }
     return x;
@@ -121,8 +137,9 @@ static void sturm_build(const double *p, int n, sturm_seq *s)
     normalise_poly(s->c[1], &s->deg[1]);
     s->len = 2;
     while (s->deg[s->len - 1] > 0 && s->len <= OCT_DEG) {
-        const double *a = s->c[s->len - 2], *b = s->c[s->len - 1];
-        const int da = s->deg[s->len - 2], db = s->deg[s->len - 1];
+        const int k = s->len;
+        const double *a = s->c[k - 2], *b = s->c[k - 1];
+        const int da = s->deg[k - 2], db = s->deg[k - 1];
         double r[OCT_DEG + 1], mag = 1.0;
         for (int i = 0; i <= da; ++i)
             r[i] = a[i];
@@ -130,35 +147,37 @@ static void sturm_build(const double *p, int n, sturm_seq *s)
             const double q = r[i] / b[db];
             for (int j = 0; j <= db; ++j)
                 r[i - db + j] -= q * b[j];
-            mag = fmax(mag, fabs(q));
+            mag = MAXD(mag, fabs(q));
         }
         int dr = db - 1;
         double m = 0.0;
         for (int i = 0; i <= dr; ++i)
-            m = fmax(m, fabs(r[i]));
+            m = MAXD(m, fabs(r[i]));
         if (m <= 64.0 * DBL_EPSILON * mag)
             break; /* s_k divides s_{k-1} to rounding: gcd reached */
-        double *out = s->c[s->len];
+        double *out = s->c[k];
         for (int i = 0; i <= dr; ++i)
             out[i] = -r[i] / m;
         while (dr > 0 && fabs(out[dr]) <= 64.0 * DBL_EPSILON)
             --dr; /* leading terms at cancellation level */
-        s->deg[s->len] = dr;
+        s->deg[k] = dr;
         s->len++;
     }
 }
 
-/* Sign changes of the sequence at x (zeros skipped). */
+/* Sign changes of the sequence at x. Signs are taken from the sign bit, so an exact zero counts as
+ * positive instead of being skipped: that differs from the textbook count only when x is exactly a
+ * root of a member, which bisection midpoints and the fixed endpoints are not (to probability 0). */
 static int sturm_count(const sturm_seq *s, double x)
 {
-    int changes = 0, prev = 0;
-    for (int k = 0; k < s->len; ++k) {
-        const double v = horner(s->c[k], s->deg[k], x);
-        const int sg = (v > 0.0) - (v < 0.0);
-        if (sg != 0) {
-            changes += prev != 0 && sg != prev;
-            prev = sg;
-        }
+    /* Horner on each member: the three-term recurrence s_k = (q s_{k-1} - s_{k-2}) / m is cheaper
+     * but loses the sign where q s_{k-1} and s_{k-2} nearly cancel (it lost roots on 1e-3 of
+     * random systems) */
+    int prev = signbit(horner(s->c[0], s->deg[0], x)) != 0, changes = 0;
+    for (int k = 1; k < s->len; ++k) {
+        const int cur = signbit(horner(s->c[k], s->deg[k], x)) != 0;
+        changes += prev ^ cur;
+        prev = cur;
     }
     return changes;
 }
@@ -199,15 +218,15 @@ static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, i
         const int va = svl[top], vb = svh[top], cnt = va - vb;
         if (cnt <= 0)
             continue;
-        const double fa = horner(p, n, a), fb = horner(p, n, b);
-        if (cnt == 1 || b - a <= 4.0 * DBL_EPSILON * fmax(fabs(a), fabs(b)) || evals >= 200 ||
+        if (cnt == 1 || b - a <= 4.0 * DBL_EPSILON * MAXD(fabs(a), fabs(b)) || evals >= 200 ||
             top + 2 > 2 * OCT_DEG + 2) {
+            const double fa = horner(p, n, a), fb = horner(p, n, b);
             if (cnt > 1)
                 *close = 1;
             if (fb == 0.0)
                 roots[nr++] = b;
             else if (fa != 0.0 && (fa < 0.0) != (fb < 0.0))
-                roots[nr++] = bracketed_root(p, n, a, b, fa);
+                roots[nr++] = bracketed_root(p, n, a, b, fa, fb);
             else {
                 /* no sign change: a double root (counted once) or one lost to rounding; its
                  * location is a root of p' */
@@ -215,7 +234,7 @@ static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, i
                 for (int i = 1; i <= n; ++i)
                     dp[i - 1] = i * p[i];
                 const double da = horner(dp, n - 1, a), db = horner(dp, n - 1, b);
-                roots[nr++] = (da != 0.0 && (da < 0.0) != (db < 0.0)) ? bracketed_root(dp, n - 1, a, b, da)
+                roots[nr++] = (da != 0.0 && (da < 0.0) != (db < 0.0)) ? bracketed_root(dp, n - 1, a, b, da, db)
                                                                       : 0.5 * (a + b);
             }
             continue;
@@ -232,61 +251,64 @@ static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, i
     return nr;
 }
 
-/* Residual scale and value of quadric j at z = (a, b, c). */
-static double quadric_eval(const double kj[10], const double z[3], double grad[3], double *scale)
+/* Values, gradients and relative residual (|f_j| / sum_i |k_ji m_i|, worst j) of the quadrics at z. */
+static double quadrics_eval(const double k[3][10], const double z[3], double f[3], double J[3][3])
 {
     const double a = z[0], b = z[1], c = z[2];
     const double m[10] = {a * a, b * b, c * c, a * b, a * c, b * c, a, b, c, 1.0};
-    double f = 0.0, s = 0.0;
-    for (int i = 0; i < 10; ++i) {
-        f += kj[i] * m[i];
-        s += fabs(kj[i] * m[i]);
-    }
-    if (grad) {
-        grad[0] = 2.0 * kj[0] * a + kj[3] * b + kj[4] * c + kj[6];
-        grad[1] = 2.0 * kj[1] * b + kj[3] * a + kj[5] * c + kj[7];
-        grad[2] = 2.0 * kj[2] * c + kj[4] * a + kj[5] * b + kj[8];
-    }
-    if (scale)
-        *scale = s;
-    return f;
-}
-
-static double residual(const double k[3][10], const double z[3])
-{
     double r = 0.0;
     for (int j = 0; j < 3; ++j) {
-        double s, f = quadric_eval(k[j], z, NULL, &s);
-        r = fmax(r, fabs(f) / (s > 0.0 ? s : 1.0));
+        const double *kj = k[j];
+        double fj = 0.0, sj = 0.0;
+        for (int i = 0; i < 10; ++i) {
+            const double t = kj[i] * m[i];
+            fj += t, sj += fabs(t);
+        }
+        f[j] = fj;
+        r = MAXD(r, fabs(fj) / (sj > 0.0 ? sj : 1.0));
+        J[j][0] = 2.0 * kj[0] * a + kj[3] * b + kj[4] * c + kj[6];
+        J[j][1] = 2.0 * kj[1] * b + kj[3] * a + kj[5] * c + kj[7];
+        J[j][2] = 2.0 * kj[2] * c + kj[4] * a + kj[5] * b + kj[8];
     }
     return r;
 }
 
-/* Newton on the three quadrics; each step is kept only if the relative residual drops. */
+static double residual(const double k[3][10], const double z[3])
+{
+    double f[3], J[3][3];
+    return quadrics_eval(k, z, f, J);
+}
+
+/* Newton on the three quadrics while the relative residual is above 1e-13; each step is kept only if
+ * the residual drops. One evaluation per iterate (values, Jacobian and residual together). */
 static double polish(const double k[3][10], double z[3])
 {
-    double r = residual(k, z);
-    for (int it = 0; it < 8 && r > 4.0 * DBL_EPSILON; ++it) {
-        double J[3][3], f[3];
-        for (int j = 0; j < 3; ++j)
-            f[j] = quadric_eval(k[j], z, J[j], NULL);
-        double c0[3] = {J[1][1] * J[2][2] - J[1][2] * J[2][1], J[1][2] * J[2][0] - J[1][0] * J[2][2],
-                        J[1][0] * J[2][1] - J[1][1] * J[2][0]};
-        double det = J[0][0] * c0[0] + J[0][1] * c0[1] + J[0][2] * c0[2];
+    double f[3], J[3][3];
+    double r = quadrics_eval(k, z, f, J);
+    /* below 1e-13 the root is left to the caller's own polish (gp3p.c polishes every root) */
+    for (int it = 0; it < 8 && r > 1e-13; ++it) {
+        const double c0[3] = {J[1][1] * J[2][2] - J[1][2] * J[2][1], J[1][2] * J[2][0] - J[1][0] * J[2][2],
+                              J[1][0] * J[2][1] - J[1][1] * J[2][0]};
+        const double det = J[0][0] * c0[0] + J[0][1] * c0[1] + J[0][2] * c0[2];
         if (!(fabs(det) > 0.0) || !isfinite(det))
             break;
         /* z -= J^-1 f by Cramer's rule (adjugate columns) */
-        double adj[3][3] = {
+        const double adj[3][3] = {
             {c0[0], J[0][2] * J[2][1] - J[0][1] * J[2][2], J[0][1] * J[1][2] - J[0][2] * J[1][1]},
             {c0[1], J[0][0] * J[2][2] - J[0][2] * J[2][0], J[0][2] * J[1][0] - J[0][0] * J[1][2]},
             {c0[2], J[0][1] * J[2][0] - J[0][0] * J[2][1], J[0][0] * J[1][1] - J[0][1] * J[1][0]}};
-        double zn[3];
+        const double id = 1.0 / det;
+        double zn[3], fn[3], Jn[3][3];
         for (int i = 0; i < 3; ++i)
-            zn[i] = z[i] - (adj[i][0] * f[0] + adj[i][1] * f[1] + adj[i][2] * f[2]) / det;
-        double rn = residual(k, zn);
+            zn[i] = z[i] - (adj[i][0] * f[0] + adj[i][1] * f[1] + adj[i][2] * f[2]) * id;
+        const double rn = quadrics_eval(k, zn, fn, Jn);
         if (!(rn < r))
             break;
-        z[0] = zn[0], z[1] = zn[1], z[2] = zn[2];
+        for (int i = 0; i < 3; ++i) {
+            z[i] = zn[i], f[i] = fn[i];
+            for (int jj = 0; jj < 3; ++jj)
+                J[i][jj] = Jn[i][jj];
+        }
         r = rn;
     }
     return r;
@@ -334,7 +356,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
     {
         double m = 0.0;
         for (int i = 0; i <= OCT_DEG; ++i)
-            m = fmax(m, fabs(prev[i]));
+            m = MAXD(m, fabs(prev[i]));
         for (int i = 0; i <= OCT_DEG; ++i)
             prev[i] /= m;
         while (nq > 0 && prev[nq] == 0.0)
@@ -345,11 +367,13 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
     double hr[2 * OCT_DEG];
     int close = 0;
     sturm_seq sq;
-    /* A leading coefficient at rounding level means a root near infinity (a degree drop): it is
-     * found on the reversal, and dropped here, where it would only spoil the Sturm chain (its
-     * contribution on |h| <= 2 is below rounding). */
+    /* A tiny leading coefficient means a root far outside the interval (near infinity: a degree
+     * drop). It is found on the reversal, and dropped here, where it would spoil the Sturm chain
+     * (a division by it loses as many digits as it is small) while changing p on |h| <= 2 by
+     * less than 1e-9 relative, which the Newton polish of step 4 absorbs. Same for the reversal,
+     * whose dropped terms are roots near h = 0, found on p. */
     int nps = np;
-    while (nps > 0 && fabs(p[nps]) * ldexp(1.0, nps) <= 64.0 * DBL_EPSILON)
+    while (nps > 0 && fabs(p[nps]) * ldexp(1.0, nps) <= 1e-9)
         --nps;
     sturm_build(p, nps, &sq);
     int nh = real_roots(&sq, -2.0, 2.0, hr, &close);
@@ -359,7 +383,10 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
     if (outside > 0 && nq > 0) {
         double ur[OCT_DEG];
         sturm_seq sr;
-        sturm_build(prev, nq, &sr);
+        int nqs = nq;
+        while (nqs > 0 && fabs(prev[nqs]) * pow(0.56, nqs) <= 1e-9)
+            --nqs;
+        sturm_build(prev, nqs, &sr);
         const int nu = real_roots(&sr, -0.56, 0.56, ur, &close);
         for (int i = 0; i < nu; ++i) {
             const double u = ur[i];
@@ -393,9 +420,9 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                     M[i][j] = (((c[4] * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
             }
         /* kernel: the largest cross product of two rows; sine = its norm / product of the norms */
-        double best_n = -1.0, best_s = 0.0, v[3] = {0, 0, 0}, rn[3];
+        double best_n = -1.0, best_s = 0.0, v[3] = {0, 0, 0}, rn[3]; /* squared row norms, sine */
         for (int i = 0; i < 3; ++i)
-            rn[i] = sqrt(M[i][0] * M[i][0] + M[i][1] * M[i][1] + M[i][2] * M[i][2]);
+            rn[i] = M[i][0] * M[i][0] + M[i][1] * M[i][1] + M[i][2] * M[i][2];
         for (int pr = 0; pr < 3; ++pr) {
             const int ia = pr == 2 ? 1 : 0, ib = pr == 0 ? 1 : 2;
             const double *r0 = M[ia], *r1 = M[ib];
@@ -404,13 +431,13 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
             double nn = cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2];
             if (nn > best_n) {
                 best_n = nn, v[0] = cr[0], v[1] = cr[1], v[2] = cr[2];
-                best_s = rn[ia] * rn[ib] > 0.0 ? sqrt(nn) / (rn[ia] * rn[ib]) : 0.0;
+                best_s = rn[ia] * rn[ib] > 0.0 ? nn / (rn[ia] * rn[ib]) : 0.0; /* sine^2 */
             }
         }
         double cand[3][3];
         int ncand = 1;
         cand[0][0] = v[0], cand[0][1] = v[1], cand[0][2] = v[2];
-        if (best_s < 1e-6) {
+        if (best_s < 1e-12) { /* sine < 1e-6 */
             /* M(h) (nearly) of rank 1: two solutions may share this h (a double root of det M, or a
              * cluster the root finder merged). Their (1, x, y) span the plane orthogonal to the
              * dominant row: intersect that pencil with the conics E_i at this h, and try both
@@ -454,7 +481,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                 if (fn > best_f)
                     best_f = fn, qa = fa, qb = fb, qc = fc;
             }
-            const double qd = fmax(0.0, qb * qb - qa * qc);
+            const double qd = MAXD(0.0, qb * qb - qa * qc);
             const double qg = qb + copysign(sqrt(qd), qb);
             /* (qa x + qg y)(qg x + qc y) = qg * form: roots (qg, -qa) and (qc, -qg) */
             const double ab[2][2] = {{qg, -qa}, {qc, -qg}};
@@ -480,7 +507,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
              * solution whose Newton converged to sqrt(eps) from two roots): merge closer than 1e-7
              * relative, keeping the smaller residual */
             int dup = -1;
-            const double zs = fmax(1.0, fmax(fabs(z[0]), fmax(fabs(z[1]), fabs(z[2]))));
+            const double zs = MAXD(1.0, MAXD(fabs(z[0]), MAXD(fabs(z[1]), fabs(z[2]))));
             for (int o = 0; o < count && dup < 0; ++o)
                 if (fabs(sol[o][0] - z[0]) <= 1e-7 * zs && fabs(sol[o][1] - z[1]) <= 1e-7 * zs &&
                     fabs(sol[o][2] - z[2]) <= 1e-7 * zs)
@@ -496,7 +523,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                 return CPOSE_ERR_BUFFER_TOO_SMALL;
             /* Newton had to move h well beyond the root's accuracy: the octic's roots are
              * clustered here and one may be lost; so may be one when two roots merge (above) */
-            if (fabs(z[hv] - h) > 1e-7 * fmax(1.0, fabs(h)))
+            if (fabs(z[hv] - h) > 1e-7 * MAXD(1.0, fabs(h)))
                 *suspicious = 1;
             sol[count][0] = z[0], sol[count][1] = z[1], sol[count][2] = z[2];
             count++;
@@ -524,12 +551,12 @@ int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol)
         double (*Q)[3] = Qs[hv], prod = 1.0;
         for (int j = 0; j < 3; ++j) {
             Q[j][0] = k[j][xv], Q[j][1] = k[j][cross_idx(xv, yv)], Q[j][2] = k[j][yv];
-            prod *= sqrt(Q[j][0] * Q[j][0] + Q[j][1] * Q[j][1] + Q[j][2] * Q[j][2]);
+            prod *= Q[j][0] * Q[j][0] + Q[j][1] * Q[j][1] + Q[j][2] * Q[j][2];
         }
         const double det = Q[0][0] * (Q[1][1] * Q[2][2] - Q[1][2] * Q[2][1]) -
                            Q[0][1] * (Q[1][0] * Q[2][2] - Q[1][2] * Q[2][0]) +
                            Q[0][2] * (Q[1][0] * Q[2][1] - Q[1][1] * Q[2][0]);
-        ratio[hv] = prod > 0.0 ? fabs(det) / prod : 0.0;
+        ratio[hv] = prod > 0.0 ? det * det / prod : 0.0; /* squared Hadamard ratio */
     }
     for (int i = 0; i < 3; ++i) /* stable sort, descending ratio */
         for (int j = i + 1; j < 3; ++j)
@@ -537,7 +564,7 @@ int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol)
                 int tmp = order[i];
                 order[i] = order[j], order[j] = tmp;
             }
-    if (!(ratio[order[0]] >= 1e-13))
+    if (!(ratio[order[0]] >= 1e-26))
         return CPOSE_ERR_DEGENERATE;
 
     /* The best hidden variable first. Clustered roots in it (two solutions with nearly equal h:
@@ -547,7 +574,7 @@ int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol)
     int count = 0;
     for (int pass = 0; pass < 3; ++pass) {
         const int hv = order[pass];
-        if (pass > 0 && !(ratio[hv] >= 1e-6))
+        if (pass > 0 && !(ratio[hv] >= 1e-12))
             break;
         int suspicious = 0;
         const int st = solve_hidden(k, hv, Qs[hv], sol, count, max_sol, &suspicious);

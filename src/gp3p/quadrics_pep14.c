@@ -103,25 +103,45 @@ double cpose__quadrics_polish(const double k[3][10], double x[3], int iters)
     return res;
 }
 
-/* Eigenvector of the n x n matrix A for a real shift mu by two steps of inverse iteration
- * (near-double roots that came out as a complex pair). */
+/* Eigenvector of the n x n matrix A for a real (approximate) eigenvalue mu by two steps of inverse
+ * iteration, with a private LU (partial pivoting; zero pivots replaced by eps |A|, which is what makes
+ * the nearly singular A - mu I usable), for near-double roots that came out as a complex pair. The
+ * vector only seeds the Newton polish of (a, b, c), so two steps are plenty. */
 static int inverse_iteration(const double *A, int n, double mu, double *v)
 {
     double M[PEP_N * PEP_N];
     int piv[PEP_N];
-    double amax = 0.0;
+    double amax = fabs(mu);
     for (int i = 0; i < n * n; ++i) amax = fmax(amax, fabs(A[i]));
-    /* shift slightly off the (nearly) singular point so the factorisation exists */
-    double shift = mu + 64.0 * DBL_EPSILON * (amax + fabs(mu));
+    if (!(amax > 0.0) || !isfinite(amax)) return CPOSE_ERR_SINGULAR;
+    const double tiny = DBL_EPSILON * amax;
     for (int i = 0; i < n * n; ++i) M[i] = A[i];
-    for (int i = 0; i < n; ++i) M[i * n + i] -= shift;
-    int st = cpose_lu_factor(M, n, piv, NULL);
-    if (st != CPOSE_OK && st != CPOSE_ERR_SINGULAR) return st;
-    for (int i = 0; i < n * n; i += n + 1)
-        if (M[i] == 0.0) M[i] = DBL_EPSILON * (amax + fabs(mu));
+    for (int i = 0; i < n; ++i) M[i * n + i] -= mu;
+    for (int k = 0; k < n; ++k) {
+        int p = k;
+        for (int i = k + 1; i < n; ++i)
+            if (fabs(M[i * n + k]) > fabs(M[p * n + k])) p = i;
+        piv[k] = p;
+        if (p != k)
+            for (int j = 0; j < n; ++j) { double t = M[k * n + j]; M[k * n + j] = M[p * n + j]; M[p * n + j] = t; }
+        if (fabs(M[k * n + k]) < tiny) M[k * n + k] = M[k * n + k] < 0.0 ? -tiny : tiny;
+        double d = M[k * n + k];
+        for (int i = k + 1; i < n; ++i) {
+            double l = M[i * n + k] / d;
+            M[i * n + k] = l;
+            for (int j = k + 1; j < n; ++j) M[i * n + j] -= l * M[k * n + j];
+        }
+    }
     for (int i = 0; i < n; ++i) v[i] = 1.0;
     for (int it = 0; it < 2; ++it) {
-        if (cpose_lu_solve(M, n, piv, v, 1) != CPOSE_OK) return CPOSE_ERR_SINGULAR;
+        for (int k = 0; k < n; ++k)
+            if (piv[k] != k) { double t = v[k]; v[k] = v[piv[k]]; v[piv[k]] = t; }
+        for (int i = 1; i < n; ++i)
+            for (int j = 0; j < i; ++j) v[i] -= M[i * n + j] * v[j];
+        for (int i = n - 1; i >= 0; --i) {
+            for (int j = i + 1; j < n; ++j) v[i] -= M[i * n + j] * v[j];
+            v[i] /= M[i * n + i];
+        }
         double nv = 0.0;
         for (int i = 0; i < n; ++i) nv = fmax(nv, fabs(v[i]));
         if (!(nv > 0.0) || !isfinite(nv)) return CPOSE_ERR_SINGULAR;

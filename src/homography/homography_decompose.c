@@ -200,28 +200,29 @@ static int decompose_core(const double H[9], cpose_homography_motion sol[4])
         if (tmax < 1e-8) break; /* what is left is of order tmax^2 ~ eps */
     }
     if (sweep == 10) return CPOSE_ERR_NO_CONVERGENCE;
-    double s[3];
-    for (int k = 0; k < 3; ++k) s[k] = sqrt(dot3(b[k], b[k]));
+    /* squared singular values sigma_i^2 = |b_i|^2, descending */
+    double q[3];
+    for (int k = 0; k < 3; ++k) q[k] = dot3(b[k], b[k]);
     for (int i = 0; i < 2; ++i)
         for (int j = i + 1; j < 3; ++j)
-            if (s[j] > s[i]) {
-                double t = s[i];
-                s[i] = s[j];
-                s[j] = t;
+            if (q[j] > q[i]) {
+                double t = q[i];
+                q[i] = q[j];
+                q[j] = t;
                 swap3(b[i], b[j]);
                 swap3(v[i], v[j]);
             }
-    if (!(s[1] > 64.0 * DBL_EPSILON * s[0])) return CPOSE_ERR_DEGENERATE; /* rank < 2 */
+    if (!(q[1] > (64.0 * DBL_EPSILON) * (64.0 * DBL_EPSILON) * q[0])) return CPOSE_ERR_DEGENERATE; /* rank < 2 */
 
-    /* Proposition 1: sigma2 = 1 */
-    double r2 = 1.0 / s[1], s1 = s[0] * r2, s3 = s[2] * r2;
+    /* Proposition 1: sigma2 = 1. The b_i become the columns H v_i of H / sigma2; hv2 is a unit vector. */
+    double r2 = 1.0 / sqrt(q[1]), rq = r2 * r2;
     for (int k = 0; k < 3; ++k)
         for (int i = 0; i < 3; ++i) b[k][i] *= r2;
-    double hv2[3] = { b[1][0], b[1][1], b[1][2] }; /* |H v2| = 1 up to rounding: make it exact */
-    normalise3(hv2);
+    const double *hv2 = b[1];
 
-    if (s1 - s3 <= 16.0 * DBL_EPSILON * s1) {
-        /* Pure rotation: every direction is preserved; U = (v2, v1, v2 x v1) gives R = H. */
+    if (q[0] - q[2] <= 32.0 * DBL_EPSILON * q[0]) {
+        /* Pure rotation (sigma1 = sigma3 to 16 eps): every direction is preserved; U = (v2, v1, v2 x v1)
+         * gives R = H / sigma2. */
         if (cpose_mat3_det(Hs) < 0.0) return CPOSE_ERR_DEGENERATE;
         double n[3], rn[3];
         rotation_from_pair(v[1], v[0], hv2, b[0], sol[0].R, n, rn);
@@ -230,17 +231,20 @@ static int decompose_core(const double H[9], cpose_homography_motion sol[4])
         return 1;
     }
 
-    /* eqs. 8-9. 1 - s3^2 and s1^2 - 1 carry absolute errors of about 2 eps s1 and 2 eps s1^2 (from
-     * the rounding of H v); below a few times that they are zero (translation along the normal, where
-     * u1 = u2): taking the square root of the rounding would tilt u by sqrt(eps). */
-    double d1 = (1.0 - s3) * (1.0 + s3), d3 = (s1 - 1.0) * (s1 + 1.0);
-    if (d1 <= 8.0 * DBL_EPSILON * s1) d1 = 0.0;
-    if (d3 <= 8.0 * DBL_EPSILON * s1 * s1) d3 = 0.0;
-    double w1 = sqrt(d1), w3 = sqrt(d3);
-    if (w1 == 0.0 && w3 == 0.0) w1 = 1.0; /* unreachable: that is the pure rotation above */
-    double D = 1.0 / sqrt(w1 * w1 + w3 * w3); /* no overflow: s1 <= 1 / (64 eps) */
-    w1 *= D;
-    w3 *= D;
+    /* eqs. 8-9 with the normalised sigma: d1 = 1 - sigma3^2 and d3 = sigma1^2 - 1, formed as differences
+     * of squared norms (exact when they are close). Their rounding (from H v and the rotations) is a few
+     * eps sigma1 and eps sigma1^2: up to 6 and 9 such units in 2e4 cases with exactly zero values. Below
+     * 16 units they are taken as zero (translation along the normal, where u1 = u2): the square root of
+     * the rounding would tilt u by sqrt(eps). Inside that band the decomposition is only determined to
+     * about sqrt(16 eps) anyway (the two solutions meet there), so the snap costs no accuracy. */
+    double s1 = sqrt(q[0] * rq);
+    double d1 = (q[1] - q[2]) * rq, d3 = (q[0] - q[1]) * rq;
+    if (d1 <= 16.0 * DBL_EPSILON * s1) d1 = 0.0;
+    if (d3 <= 16.0 * DBL_EPSILON * s1 * s1) d3 = 0.0;
+    /* u = (w1 v1 +- w3 v3) with w1^2 + w3^2 = 1: the denominator sqrt(sigma1^2 - sigma3^2) of eq. 8 */
+    double ws = d1 + d3;
+    if (!(ws > 0.0)) return CPOSE_ERR_DEGENERATE; /* unreachable: that is the pure rotation above */
+    double w1 = sqrt(d1 / ws), w3 = sqrt(d3 / ws);
     for (int m = 0; m < 2; ++m) {
         double sg = m == 0 ? 1.0 : -1.0;
         double u[3], hu[3], n[3], rn[3], hn[3];

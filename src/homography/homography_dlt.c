@@ -45,7 +45,8 @@ static int hartley(const double *x, size_t n, double *cx, double *cy, double *s)
         md += hypot(u - mx, v - my);
     }
     md /= (double)n;
-    if (!(md > 0.0) || !isfinite(md)) return CPOSE_ERR_DEGENERATE; /* all points coincide */
+    /* all points coincide (to 1e-12 of their distance from the origin): no scale to normalise by */
+    if (!(md > 1e-12 * (fabs(mx) + fabs(my))) || !(md > 1e-300) || !isfinite(md)) return CPOSE_ERR_DEGENERATE;
     *cx = mx;
     *cy = my;
     *s = sqrt(2.0) / md;
@@ -136,6 +137,8 @@ int cpose_homography_dlt(const double *x1, const double *x2, size_t n, double H[
         givens_fold(Rt, rb);
     }
     double V[81];
+    for (int i = 0; i < 81; ++i) /* normalised coordinates can still overflow for extreme inputs */
+        if (!isfinite(Rt[i])) return CPOSE_ERR_DEGENERATE;
     st = jacobi9(Rt, V);
     if (st < 0) return st;
     double sv[9];
@@ -170,6 +173,8 @@ int cpose_homography_dlt(const double *x1, const double *x2, size_t n, double H[
     for (int k = 0; k < 9; ++k) f += H[k] * H[k];
     f = sqrt(f);
     if (!(f > 0.0) || !isfinite(f)) return CPOSE_ERR_DEGENERATE;
+    for (int k = 0; k < 9; ++k) H[k] /= f;
+    /* the sign vote on the final (unit-norm) H, exactly as a caller would evaluate it */
     long vote = 0;
     for (size_t i = 0; i < n; ++i) {
         double hx[3];
@@ -177,7 +182,7 @@ int cpose_homography_dlt(const double *x1, const double *x2, size_t n, double H[
         double e = cpose_vec3_dot(x2 + 3 * i, hx);
         vote += (e > 0.0) - (e < 0.0);
     }
-    if (vote < 0) f = -f;
-    for (int k = 0; k < 9; ++k) H[k] /= f;
+    if (vote < 0)
+        for (int k = 0; k < 9; ++k) H[k] = -H[k];
     return CPOSE_OK;
 }

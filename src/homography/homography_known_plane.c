@@ -52,12 +52,16 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
     for (int i = 0; i < 4; ++i)
         if (!isfinite(plane[i])) return CPOSE_ERR_NONFINITE;
 
-    double pn = sqrt(dot3(plane, plane));
-    if (!(pn > 0.0) || !isfinite(pn)) return CPOSE_ERR_DEGENERATE; /* no plane normal */
-    double n[3] = { plane[0] / pn, plane[1] / pn, plane[2] / pn };
-    double dist = plane[3] / pn; /* signed distance of the plane from the source origin */
+    /* scale by max |pi_bar_i| first: |pi_bar|^2 may underflow or overflow */
+    double pm = fmax(fabs(plane[0]), fmax(fabs(plane[1]), fabs(plane[2])));
+    if (!(pm > 0.0)) return CPOSE_ERR_DEGENERATE; /* no plane normal */
+    double pb[3] = { plane[0] / pm, plane[1] / pm, plane[2] / pm };
+    double pn = sqrt(dot3(pb, pb));
+    double n[3] = { pb[0] / pn, pb[1] / pn, pb[2] / pn };
+    double dist = (plane[3] / pm) / pn; /* signed distance of the plane from the source origin */
     /* pi_0 = 0: the plane passes through the origin and eq. 4 (division by pi_0) does not exist. */
     if (dist == 0.0) return CPOSE_ERR_DEGENERATE;
+    if (!isfinite(dist)) return CPOSE_ERR_DEGENERATE; /* |pi_0| / |pi_bar| overflows */
 
     /* Work with H / max|H_ij|: the scale is free, this keeps every product below overflow. */
     double hm = 0.0;
@@ -102,6 +106,14 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
         r1[k] = (r * a[k] - q * b[k]) / sd;
         r2[k] = (p * b[k] - q * a[k]) / sd;
     }
+    /* Q is orthonormal to eps * cond(M); re-orthonormalise so that R is a rotation to rounding also
+     * for an H far from rigid on the plane (a no-op for a homography of the plane). */
+    double l1 = 1.0 / sqrt(dot3(r1, r1));
+    for (int k = 0; k < 3; ++k) r1[k] *= l1;
+    double c12 = dot3(r1, r2);
+    for (int k = 0; k < 3; ++k) r2[k] -= c12 * r1[k];
+    double l2 = 1.0 / sqrt(dot3(r2, r2));
+    for (int k = 0; k < 3; ++k) r2[k] *= l2;
     cross3(r1, r2, r3); /* R n */
 
     /* R = r1 e1^T + r2 e2^T + r3 n^T */
@@ -111,6 +123,9 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
     /* t = H X0 / lambda - R X0 with X0 = dist n on the plane, R X0 = dist r3. */
     double hn[3];
     mat3_vec(Hs, n, hn);
-    for (int k = 0; k < 3; ++k) out->t[k] = dist * (hn[k] / lambda - r3[k]);
+    for (int k = 0; k < 3; ++k) {
+        out->t[k] = dist * (hn[k] / lambda - r3[k]);
+        if (!isfinite(out->t[k])) return CPOSE_ERR_DEGENERATE; /* t not representable (plane too far) */
+    }
     return 1;
 }

@@ -3,17 +3,20 @@
  * 1. Scale by max|a_ij|, isolate eigenvalues by permutation and balance by exact powers of two
  *    (Parlett & Reinsch 1969, as LAPACK dgebal 'B'): D^{-1} P^T A P D with row and column
  *    off-diagonal 1-norms brought within a factor 2.
- * 2. Householder reduction to upper Hessenberg form H = Z^T (D^{-1} A D) Z (Golub & Van Loan 7.4).
+ * 2. Householder reduction to upper Hessenberg form H = Z^T B Z, B = D^{-1} P^T A P D (Golub & Van Loan 7.4).
  * 3. Francis implicit double-shift QR (Golub & Van Loan Alg. 7.5.1/7.5.2) on the whole matrix, so
- *    the result is the real Schur form T = Z^T B Z with Z accumulated; exceptional shifts after 10
- *    and 20 iterations without deflation. Real 2x2 blocks are split by a rotation, so T is upper
- *    triangular except for 2x2 blocks of complex pairs.
+ *    the result is the real Schur form T = Z^T B Z with Z accumulated (only the active window
+ *    when no eigenvectors are wanted); exceptional shifts every 10 iterations without deflation.
+ *    Real 2x2 blocks are split by a rotation, so T is upper triangular except for 2x2 blocks of
+ *    complex pairs.
  * 4. Real eigenvalue lambda = T_kk: back-substitution (T - lambda I) x = 0 with x_k = 1 on the
  *    quasi-triangular T (2x2 solves across complex blocks, a tiny perturbation eps |T| of zero
  *    pivots for repeated eigenvalues, rescaling against overflow), then v = D Z x, normalised to unit
  *    2-norm with its largest-magnitude component positive; if its residual in the original
- *    coordinates exceeds ~n eps |A| (balancing of graded matrices can do that), one or two steps
- *    of inverse iteration on A - lambda I restore it.
+ *    coordinates exceeds ~n eps |A| (balancing of graded matrices can do that), a few steps of
+ *    inverse iteration on A - lambda I restore it.
+ * All work is on A / max|a_ij| with scaled reflectors and rotations, so any finite input is safe;
+ * eigenvalues of a matrix with subnormal entries are only as precise as the subnormal grid.
  * Backward stable like LAPACK dgeev: the eigenvalues are exact for A + E with ||E|| ~ n eps ||A||;
  * residuals ||A v - lambda v|| ~ eps ||A|| (tests/c/test_linalg_lapacke.c). */
 #include <float.h>
@@ -103,15 +106,23 @@ static void hessenberg(double h[NMAX][NMAX], int n, double z[NMAX][NMAX])
         for (int j = 0; j < n; ++j) z[i][j] = (i == j) ? 1.0 : 0.0;
     double v[NMAX];
     for (int k = 0; k + 2 < n; ++k) {
+        /* reflector from x / max|x_i| (squares of tiny entries would underflow and spoil orthogonality) */
+        double mx = 0.0;
+        for (int i = k + 2; i < n; ++i)
+            if (fabs(h[i][k]) > mx) mx = fabs(h[i][k]);
+        if (mx == 0.0) continue;
+        if (fabs(h[k + 1][k]) > mx) mx = fabs(h[k + 1][k]);
         double sigma = 0.0;
-        for (int i = k + 2; i < n; ++i) sigma += h[i][k] * h[i][k];
-        if (sigma == 0.0) continue;
-        double x0 = h[k + 1][k];
+        for (int i = k + 2; i < n; ++i) {
+            v[i] = h[i][k] / mx;
+            sigma += v[i] * v[i];
+        }
+        double x0 = h[k + 1][k] / mx;
         double alpha = sqrt(x0 * x0 + sigma);
         if (x0 > 0.0) alpha = -alpha;
         v[k + 1] = x0 - alpha;
-        for (int i = k + 2; i < n; ++i) v[i] = h[i][k];
         double beta = -1.0 / (alpha * v[k + 1]); /* 2 / (v^T v) */
+        alpha *= mx;
         /* left: rows k+1..n-1, columns k..n-1 */
         for (int j = k; j < n; ++j) {
             double s = 0.0;
@@ -180,8 +191,8 @@ static void apply_cols(double h[NMAX][NMAX], int c0, int len, const double *v, d
 }
 
 /* Split a real 2x2 diagonal block at rows/cols p, p+1 into upper-triangular form, or return
- * its complex pair. */
-static void block2(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int p, double *wr, double *wi)
+ * its complex pair. want: keep the whole Schur form T and Z up to date (else only the window from lo). */
+static void block2(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int p, int lo, int want, double *wr, double *wi)
 {
     int q = p + 1;
     double a = h[p][p], b = h[p][q], c = h[q][p], d = h[q][q];
@@ -190,20 +201,22 @@ static void block2(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int p, dou
     if (disc >= 0.0) {
         double zz = half + (half >= 0.0 ? sqrt(disc) : -sqrt(disc)); /* no cancellation */
         /* eigenvector of lambda1 = d + zz is (zz, c) */
-        double tau = hypot(zz, c);
-        if (tau > 0.0 && c != 0.0) {
-            double cs = zz / tau, sn = c / tau;
-            for (int j = p; j < n; ++j) {
+        double mz = fabs(zz) > fabs(c) ? fabs(zz) : fabs(c);
+        if (mz > 0.0 && c != 0.0) {
+            /* scaled so that cs^2 + sn^2 = 1 also for denormal entries */
+            double zs = zz / mz, cc = c / mz, tau = sqrt(zs * zs + cc * cc);
+            double cs = zs / tau, sn = cc / tau;
+            for (int j = p; j < (want ? n : q + 1); ++j) {
                 double x = h[p][j], y = h[q][j];
                 h[p][j] = cs * x + sn * y;
                 h[q][j] = -sn * x + cs * y;
             }
-            for (int i = 0; i <= q; ++i) {
+            for (int i = (want ? 0 : lo); i <= q; ++i) {
                 double x = h[i][p], y = h[i][q];
                 h[i][p] = cs * x + sn * y;
                 h[i][q] = -sn * x + cs * y;
             }
-            for (int i = 0; i < n; ++i) {
+            for (int i = 0; i < (want ? n : 0); ++i) {
                 double x = z[i][p], y = z[i][q];
                 z[i][p] = cs * x + sn * y;
                 z[i][q] = -sn * x + cs * y;
@@ -223,7 +236,7 @@ static void block2(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int p, dou
 }
 
 /* ---- Francis double-shift QR to real Schur form ---------------------------- */
-static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, double *wr, double *wi)
+static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int want, double *wr, double *wi)
 {
     double hnorm = 0.0;
     for (int i = 0; i < n; ++i)
@@ -254,7 +267,7 @@ static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, double 
             continue;
         }
         if (l == hi - 1) { /* 2x2 block */
-            block2(h, z, n, hi - 1, wr, wi);
+            block2(h, z, n, hi - 1, l, want, wr, wi);
             hi -= 2;
             iter = 0;
             continue;
@@ -282,9 +295,10 @@ static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, double 
             if (reflector(x, 3, v, &beta, &alpha)) {
                 int q = (k > l) ? k - 1 : l;
                 int r = (k + 3 < hi) ? k + 3 : hi;
-                apply_rows(h, k, 3, v, beta, q, n - 1);
-                apply_cols(h, k, 3, v, beta, 0, r);
-                apply_cols(z, k, 3, v, beta, 0, n - 1);
+                /* whole rows/columns for the Schur form T and Z; the active window only for values */
+                apply_rows(h, k, 3, v, beta, q, want ? n - 1 : hi);
+                apply_cols(h, k, 3, v, beta, want ? 0 : l, r);
+                if (want) apply_cols(z, k, 3, v, beta, 0, n - 1);
                 if (k > l) { /* the bulge column is now (alpha, 0, 0) exactly */
                     h[k][k - 1] = alpha;
                     h[k + 1][k - 1] = 0.0;
@@ -299,9 +313,9 @@ static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, double 
             double v[2], beta, alpha;
             int k = hi - 1;
             if (reflector(x, 2, v, &beta, &alpha)) {
-                apply_rows(h, k, 2, v, beta, k - 1, n - 1);
-                apply_cols(h, k, 2, v, beta, 0, hi);
-                apply_cols(z, k, 2, v, beta, 0, n - 1);
+                apply_rows(h, k, 2, v, beta, k - 1, want ? n - 1 : hi);
+                apply_cols(h, k, 2, v, beta, want ? 0 : l, hi);
+                if (want) apply_cols(z, k, 2, v, beta, 0, n - 1);
                 h[k][k - 1] = alpha;
                 h[k + 1][k - 1] = 0.0;
             }
@@ -379,56 +393,66 @@ static double residual_norm(double b[NMAX][NMAX], int n, double lambda, const do
 /* Balancing can hurt the eigenvector of a graded matrix: v = D y amplifies the rounding in the
  * small components of y by max(D)/min(D). When the residual in the original coordinates exceeds
  * the backward-stable level, refine by inverse iteration on B - lambda I (LU with partial pivoting,
- * zero pivots replaced by eps |B|); each step makes the residual ~ eps |B| |v|. */
+ * zero pivots replaced by eps |B|); each step makes the residual ~ eps |B| |v|. If v is nearly
+ * orthogonal to the true eigenvector (extreme grading), restart from a generic vector. */
 static void refine_eigvec(double b[NMAX][NMAX], int n, double bnorm, double lambda, double *v)
 {
     const double target = 4.0 * n * DBL_EPSILON * bnorm;
     double res = residual_norm(b, n, lambda, v);
-    for (int it = 0; it < 2 && res > target; ++it) {
-        double m[NMAX][NMAX], z[NMAX];
-        int piv[NMAX];
-        for (int i = 0; i < n; ++i) {
-            for (int j = 0; j < n; ++j) m[i][j] = b[i][j];
-            m[i][i] -= lambda;
-            z[i] = v[i];
+    if (res <= target) return;
+    double m[NMAX][NMAX];
+    int piv[NMAX];
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) m[i][j] = b[i][j];
+        m[i][i] -= lambda;
+    }
+    for (int k = 0; k < n; ++k) {
+        int p = k;
+        for (int i = k + 1; i < n; ++i)
+            if (fabs(m[i][k]) > fabs(m[p][k])) p = i;
+        piv[k] = p;
+        if (p != k)
+            for (int j = 0; j < n; ++j) { double t = m[k][j]; m[k][j] = m[p][j]; m[p][j] = t; }
+        if (fabs(m[k][k]) < DBL_EPSILON * bnorm) m[k][k] = (m[k][k] < 0.0 ? -DBL_EPSILON : DBL_EPSILON) * bnorm;
+        for (int i = k + 1; i < n; ++i) {
+            double l = m[i][k] / m[k][k];
+            m[i][k] = l;
+            for (int j = k + 1; j < n; ++j) m[i][j] -= l * m[k][j];
         }
-        for (int k = 0; k < n; ++k) {
-            int p = k;
-            for (int i = k + 1; i < n; ++i)
-                if (fabs(m[i][k]) > fabs(m[p][k])) p = i;
-            piv[k] = p;
-            if (p != k)
-                for (int j = 0; j < n; ++j) { double t = m[k][j]; m[k][j] = m[p][j]; m[p][j] = t; }
-            if (fabs(m[k][k]) < DBL_EPSILON * bnorm) m[k][k] = (m[k][k] < 0.0 ? -DBL_EPSILON : DBL_EPSILON) * bnorm;
-            for (int i = k + 1; i < n; ++i) {
-                double l = m[i][k] / m[k][k];
-                m[i][k] = l;
-                for (int j = k + 1; j < n; ++j) m[i][j] -= l * m[k][j];
+    }
+    double z[NMAX];
+    for (int start = 0; start < 2 && !(res <= target); ++start) {
+        if (start == 0)
+            for (int i = 0; i < n; ++i) z[i] = v[i];
+        else /* generic start: no special relation to the coordinate axes */
+            for (int i = 0; i < n; ++i) z[i] = 1.0 + 0.61803398874989485 * i - (double)((i * 7) % 5) / 3.0;
+        for (int it = 0; it < 3; ++it) {
+            for (int k = 0; k < n; ++k)
+                if (piv[k] != k) { double t = z[k]; z[k] = z[piv[k]]; z[piv[k]] = t; }
+            for (int i = 1; i < n; ++i)
+                for (int j = 0; j < i; ++j) z[i] -= m[i][j] * z[j];
+            for (int i = n - 1; i >= 0; --i) {
+                for (int j = i + 1; j < n; ++j) z[i] -= m[i][j] * z[j];
+                z[i] /= m[i][i];
             }
+            double big = 0.0;
+            for (int i = 0; i < n; ++i)
+                if (fabs(z[i]) > fabs(big)) big = z[i];
+            if (!(big != 0.0) || !(fabs(big) <= DBL_MAX)) break;
+            double nz = 0.0;
+            for (int i = 0; i < n; ++i) {
+                z[i] /= big;
+                nz += z[i] * z[i];
+            }
+            nz = sqrt(nz);
+            for (int i = 0; i < n; ++i) z[i] /= nz;
+            double rz = residual_norm(b, n, lambda, z);
+            if (rz < res || !(res == res)) {
+                res = rz;
+                for (int i = 0; i < n; ++i) v[i] = z[i];
+            }
+            if (res <= target) break;
         }
-        for (int k = 0; k < n; ++k)
-            if (piv[k] != k) { double t = z[k]; z[k] = z[piv[k]]; z[piv[k]] = t; }
-        for (int i = 1; i < n; ++i)
-            for (int j = 0; j < i; ++j) z[i] -= m[i][j] * z[j];
-        for (int i = n - 1; i >= 0; --i) {
-            for (int j = i + 1; j < n; ++j) z[i] -= m[i][j] * z[j];
-            z[i] /= m[i][i];
-        }
-        double big = 0.0;
-        for (int i = 0; i < n; ++i)
-            if (fabs(z[i]) > fabs(big)) big = z[i];
-        if (!(big != 0.0) || !(fabs(big) <= DBL_MAX)) return;
-        double nz = 0.0;
-        for (int i = 0; i < n; ++i) {
-            z[i] /= big;
-            nz += z[i] * z[i];
-        }
-        nz = sqrt(nz);
-        for (int i = 0; i < n; ++i) z[i] /= nz;
-        double rz = residual_norm(b, n, lambda, z);
-        if (!(rz < res)) return;
-        res = rz;
-        for (int i = 0; i < n; ++i) v[i] = z[i];
     }
 }
 
@@ -449,7 +473,7 @@ int cpose_eig(const double *A, int n, double *wr, double *wi, double *V)
     bnorm = sqrt(bnorm);
     balance(h, n, dscale, perm);
     hessenberg(h, n, z);
-    int st = francis_qr(h, z, n, wr, wi);
+    int st = francis_qr(h, z, n, V != NULL, wr, wi);
     if (st < 0) return st;
     if (V) {
         double tnorm = 0.0;
@@ -478,5 +502,7 @@ int cpose_eig(const double *A, int n, double *wr, double *wi, double *V)
         wr[i] *= scale;
         wi[i] *= scale;
     }
+    /* eigenvalues of a matrix with entries near DBL_MAX can overflow */
+    if (!cpose__all_finite(wr, n) || !cpose__all_finite(wi, n)) return CPOSE_ERR_NONFINITE;
     return CPOSE_OK;
 }

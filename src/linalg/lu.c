@@ -126,6 +126,8 @@ int cpose_lu_factor(double *A, int n, int *piv, double *rcond)
     if (!cpose__all_finite(A, n * n)) return CPOSE_ERR_NONFINITE; /* overflow in elimination */
     double ainv = inv_norm1_estimate(A, n, piv);
     double rc = (ainv > 0.0 && anorm > 0.0 && ainv <= DBL_MAX) ? (1.0 / ainv) / anorm : 0.0;
+    /* ||A^-1|| >= 1 / ||A|| always: an estimate (a lower bound) below that is rounding; rcond <= 1 */
+    if (rc > 1.0) rc = 1.0;
     if (rcond) *rcond = rc;
     /* Singular to working precision (the MATLAB/LAPACK-users' threshold): a solve would return
      * digits-free garbage. The factors and rcond are still written. */

@@ -134,8 +134,12 @@ int cpose_mat3_inv(const double A[9], double Ainv[9])
     double det = B[0] * c[0] + B[1] * c[3] + B[2] * c[6];
     /* max|B| = 1, so |det| <= 6; below ~eps the inverse carries no correct digit. */
     if (!(fabs(det) > 8.0 * DBL_EPSILON)) return CPOSE_ERR_SINGULAR;
-    double f = 1.0 / (det * m);
-    for (int i = 0; i < 9; ++i) Ainv[i] = c[i] * f;
+    /* (c / det) / m: no denormal intermediate det * m for tiny matrices */
+    double out[9];
+    for (int i = 0; i < 9; ++i) out[i] = (c[i] / det) / m;
+    /* the inverse of a matrix with entries near DBL_MIN can exceed DBL_MAX: not representable */
+    if (!cpose__all_finite(out, 9)) return CPOSE_ERR_SINGULAR;
+    for (int i = 0; i < 9; ++i) Ainv[i] = out[i];
     return CPOSE_OK;
 }
 

@@ -83,6 +83,7 @@ int cpose_svd_jacobi(const double *A, int m, int n, double *s, double *V)
         int t = idx[i]; idx[i] = idx[k]; idx[k] = t;
     }
     for (int j = 0; j < n; ++j) s[j] = (j < m) ? sqrt(nrm2[idx[j]]) * scale : 0.0;
+    if (!cpose__all_finite(s, n)) return CPOSE_ERR_NONFINITE; /* s_max overflows (entries near DBL_MAX) */
     if (V)
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) V[i * n + j] = W[idx[j]][i];

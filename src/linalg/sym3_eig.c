@@ -142,6 +142,8 @@ int cpose_sym3_eig(const double A[9], double w[3], double V[9])
         for (int j = i + 1; j < 3; ++j)
             if (d[idx[j]] < d[idx[i]]) { int tmp = idx[i]; idx[i] = idx[j]; idx[j] = tmp; }
     for (int k = 0; k < 3; ++k) w[k] = d[idx[k]] * m;
+    /* |lambda| <= 3 max|a_ij| can exceed DBL_MAX for entries near it: not representable */
+    if (!cpose__all_finite(w, 3)) return CPOSE_ERR_NONFINITE;
     if (V) {
         for (int i = 0; i < 3; ++i)
             for (int k = 0; k < 3; ++k) V[3 * i + k] = Q[3 * i + idx[k]];

@@ -17,20 +17,32 @@ enum { NMAX = CPOSE_SYMEIG_MAX_N };
 static void tridiagonalise(double a[NMAX][NMAX], int n, double *d, double *e, double *beta)
 {
     for (int k = 0; k + 2 < n; ++k) {
-        double x0 = a[k + 1][k], sigma = 0.0;
-        for (int i = k + 2; i < n; ++i) sigma += a[i][k] * a[i][k];
-        if (sigma == 0.0) { /* already tridiagonal in this column */
+        /* Work with x / max|x_i|: the squares of tiny entries would underflow and leave a reflector
+         * that is not orthogonal. H = I - b v v^T is unchanged by scaling v. */
+        double mx = 0.0;
+        for (int i = k + 2; i < n; ++i)
+            if (fabs(a[i][k]) > mx) mx = fabs(a[i][k]);
+        if (mx == 0.0) { /* already tridiagonal in this column */
             beta[k] = 0.0;
-            e[k] = x0;
+            e[k] = a[k + 1][k];
             continue;
         }
+        if (fabs(a[k + 1][k]) > mx) mx = fabs(a[k + 1][k]);
+        if (mx > 1e-300) { /* any scaling works (H depends on the direction of v only): multiply */
+            const double inv = 1.0 / mx;
+            for (int i = k + 1; i < n; ++i) a[i][k] *= inv;
+        } else { /* 1 / mx would overflow */
+            for (int i = k + 1; i < n; ++i) a[i][k] /= mx;
+        }
+        double x0 = a[k + 1][k], sigma = 0.0;
+        for (int i = k + 2; i < n; ++i) sigma += a[i][k] * a[i][k];
         double alpha = sqrt(x0 * x0 + sigma);
         if (x0 > 0.0) alpha = -alpha; /* v0 = x0 - alpha without cancellation */
         double v0 = x0 - alpha;
         double b = -1.0 / (alpha * v0); /* 2 / (v^T v) */
         a[k + 1][k] = v0;               /* v = (v0, x_1, ..., x_L) stored in column k */
         beta[k] = b;
-        e[k] = alpha;
+        e[k] = alpha * mx;
         /* A22 <- H A22 H with H = I - b v v^T:  p = b A22 v,  w = p - (b/2)(v.p) v,  A22 -= v w^T + w v^T.
          * v is copied contiguous and the full square is updated: both loops vectorise. */
         double v[NMAX], p[NMAX], vp = 0.0;
@@ -81,6 +93,30 @@ static double pyth(double x, double y)
     return (r2 > 1e-280) ? sqrt(r2) : hypot(x, y);
 }
 
+/* Givens rotation c x + s z = r, -s x + c z = 0 with c^2 + s^2 = 1 to rounding also when x, z are
+ * denormal (x / hypot(x, z) is not: hypot rounds to a few denormal ulps). */
+static void givens(double x, double z, double *c, double *s, double *r)
+{
+    double ax = fabs(x), az = fabs(z), m = ax > az ? ax : az; /* not fmax(): a libm call */
+    if (m == 0.0) {
+        *c = 1.0;
+        *s = 0.0;
+        *r = 0.0;
+        return;
+    }
+    if (m > 1e-140) { /* squares are normal numbers */
+        double t = sqrt(x * x + z * z);
+        *c = x / t;
+        *s = z / t;
+        *r = t;
+        return;
+    }
+    double xs = x / m, zs = z / m, t = sqrt(xs * xs + zs * zs);
+    *c = xs / t;
+    *s = zs / t;
+    *r = t * m;
+}
+
 /* Implicit symmetric QR on the tridiagonal (d, e), rotating the columns of Q if Qt != NULL
  * (Qt = Q^T, so each rotation touches two contiguous rows and vectorises). */
 static int tridiagonal_qr(double *d, double *e, int n, double *Qt)
@@ -110,12 +146,8 @@ static int tridiagonal_qr(double *d, double *e, int n, double *Qt)
         double mu = d[h] - (delta >= 0.0 ? eh * (eh / den) : -eh * (eh / den));
         double x = d[l] - mu, z = e[l];
         for (int k = l; k < h; ++k) {
-            double r = pyth(x, z);
-            double c = 1.0, s = 0.0;
-            if (r > 0.0) {
-                c = x / r;
-                s = z / r;
-            }
+            double c, s, r;
+            givens(x, z, &c, &s, &r);
             if (k > l) e[k - 1] = r;
             double ak = d[k], bk = e[k], ak1 = d[k + 1];
             double cs = c * s;
@@ -178,5 +210,8 @@ int cpose_sym_eig(const double *A, int n, double *w, double *V)
     for (int i = 0; i < n; ++i) ds[i] = d[idx[i]];
     for (int i = 0; i < n; ++i) d[i] = ds[i];
     for (int i = 0; i < n; ++i) w[i] = d[i] * m;
+    /* eigenvalues of a matrix with entries near DBL_MAX can overflow */
+    for (int i = 0; i < n; ++i)
+        if (!(w[i] - w[i] == 0.0)) return CPOSE_ERR_NONFINITE;
     return CPOSE_OK;
 }

@@ -72,16 +72,12 @@ int cpose_essential_7pt(const double *x1, const double *x2, double E[3][9])
     if (!E) return CPOSE_ERR_INVALID_ARG;
     int st = cpose__relpose_check_input(x1, x2, 7, 7);
     if (st < 0) return st;
-    double Rd[81], V[81], sv[9];
+    double Rd[81], F1[9], F2[9], s7, fro = 0.0;
     cpose__relpose_data_sqrt(x1, x2, 7, Rd);
-    st = cpose_svd_jacobi(Rd, 9, 9, sv, V);
+    st = cpose__relpose_nullspace2_sqrt(Rd, F1, F2, &s7);
     if (st < 0) return st;
-    if (!(sv[6] > kRankTol * sv[0])) return CPOSE_ERR_DEGENERATE;
-    double F1[9], F2[9];
-    for (int i = 0; i < 9; ++i) {
-        F1[i] = V[9 * i + 7];
-        F2[i] = V[9 * i + 8];
-    }
+    for (int i = 0; i < 81; ++i) fro += Rd[i] * Rd[i];
+    if (!(s7 > kRankTol * sqrt(fro))) return CPOSE_ERR_DEGENERATE;
     /* det(F1 + l F2) = c0 + c1 l + c2 l^2 + c3 l^3; solve in whichever of l or 1/l keeps the leading
      * coefficient the larger one, so that a root at l = infinity (det F2 = 0) is not lost. */
     double c0 = det3(F1), c1 = cof_dot(F1, F2), c2 = cof_dot(F2, F1), c3 = det3(F2);

@@ -2,7 +2,7 @@
  *
  * eta(E) = sum_i (x2_i^T E x1_i)^2 = e^T C e with C = sum_i a_i a_i^T, a_i = x2_i (x) x1_i
  * (see relpose_internal.h for the vectorisation). The square-root form Rd (Rd^T Rd = C) is built by
- * blocked Householder updates of 8 buffered rows at a time: it never forms C, so its accuracy is that of a QR of the
+ * blocked Householder updates of 32 buffered rows at a time: it never forms C, so its accuracy is that of a QR of the
  * stacked n x 9 matrix (condition kappa, not kappa^2), with O(1) memory for any n. */
 #include <math.h>
 #include <string.h>
@@ -39,28 +39,30 @@ void cpose__relpose_data_matrix(const double *x1, const double *x2, size_t n, do
         for (int c = 0; c < r; ++c) C[9 * r + c] = C[9 * c + r];
 }
 
-enum { BLOCK = 8 };
+enum { BLOCK = 32 };
 
-/* Householder QR of [Rd; B] (Rd 9 x 9 upper triangular, B m x 9 stored by columns, Bt[c][i] = B[i][c])
+/* Householder QR of [Rd; B] (Rd 9 x 9 upper triangular, B m x 9 stored by columns, Bt[c][i] = B[i][c],
+ * m a multiple of 4)
  * into Rd. Column k of the stack is nonzero only in row k of Rd and in B, so each reflector touches
  * one row of Rd and the block; the block's columns are contiguous so the inner loops vectorise. */
-/* Dot product of two BLOCK-vectors with two interleaved partial sums (pairs vectorise). */
-static double dot8(const double *a, const double *b)
+/* Dot product of two m-vectors (m a multiple of 4) with four interleaved partial sums (vectorises). */
+static double dot4(const double *restrict a, const double *restrict b, int m)
 {
-    double s0 = 0.0, s1 = 0.0;
-    for (int i = 0; i < BLOCK; i += 2) {
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (int i = 0; i < m; i += 4) {
         s0 += a[i] * b[i];
         s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
     }
-    return s0 + s1;
+    return (s0 + s1) + (s2 + s3);
 }
 
-static void qr_update(double Rd[81], double Bt[9][BLOCK])
+static void qr_update(double *restrict Rd, double (*restrict Bt)[BLOCK], int m)
 {
-    const int m = BLOCK; /* a partial block is zero-padded: fixed trip counts vectorise */
     for (int k = 0; k < 9; ++k) {
         double *bk = Bt[k];
-        double alpha = Rd[9 * k + k], xx = dot8(bk, bk);
+        double alpha = Rd[9 * k + k], xx = dot4(bk, bk, m);
         if (xx == 0.0) continue;
         double nrm = sqrt(alpha * alpha + xx);
         double beta = alpha >= 0.0 ? -nrm : nrm; /* new diagonal, no cancellation in v0 */
@@ -71,7 +73,7 @@ static void qr_update(double Rd[81], double Bt[9][BLOCK])
         Rd[9 * k + k] = beta;
         for (int j = k + 1; j < 9; ++j) {
             double *bj = Bt[j];
-            double sdot = (Rd[9 * k + j] + dot8(bk, bj)) * tau;
+            double sdot = (Rd[9 * k + j] + dot4(bk, bj, m)) * tau;
             Rd[9 * k + j] -= sdot;
             for (int i = 0; i < m; ++i) bj[i] -= sdot * bk[i];
         }
@@ -90,14 +92,15 @@ void cpose__relpose_data_sqrt(const double *x1, const double *x2, size_t n, doub
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 3; ++c) Bt[3 * r + c][m] = q[r] * p[c];
         if (++m == BLOCK) {
-            qr_update(Rd, Bt);
+            qr_update(Rd, Bt, m);
             m = 0;
         }
     }
     if (m) {
+        int m4 = (m + 3) & ~3; /* zero rows change nothing: pad to a multiple of 4 */
         for (int c = 0; c < 9; ++c)
-            for (int i = m; i < BLOCK; ++i) Bt[c][i] = 0.0; /* zero rows change nothing */
-        qr_update(Rd, Bt);
+            for (int i = m; i < m4; ++i) Bt[c][i] = 0.0;
+        qr_update(Rd, Bt, m4);
     }
     for (int k = 0; k < 9; ++k) /* unique form: nonnegative diagonal */
         if (Rd[9 * k + k] < 0.0)

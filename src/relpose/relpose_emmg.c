@@ -9,7 +9,11 @@
  *   H = J^T J + sum_m (Rd^T r)_m d^2 e_m,   J = Rd De,  r = Rd e,
  * where the second-order term (non-zero for noisy data) restores quadratic convergence that plain
  * Gauss-Newton (linear for non-zero residual) lacks. Steps solve (H + mu D) d = -J^T r (D = diag J^T J,
- * Cholesky; mu raised until positive definite) with Nielsen's update of mu, so eta never increases. */
+ * Cholesky; J^T J replaces H where H is indefinite) with Nielsen's update of mu, starting mildly
+ * damped (mu = 1e-2) and with steps capped at 0.1 rad so that the iteration descends into the basin
+ * of its start (a local refinement of LIN, like the paper's gradient EMMG) before turning into
+ * Newton's method; a rejected step is halved up to three times before mu grows. Only decreasing
+ * steps are taken, so eta never increases. */
 #include <float.h>
 #include <math.h>
 
@@ -18,6 +22,8 @@
 #include "relpose_internal.h"
 
 enum { NP = 5, NPAIR = 15 };
+
+static const double kMaxStep = 0.1;
 
 static int pair_index(int a, int b) { return a * NP - a * (a - 1) / 2 + (b - a); }
 
@@ -200,7 +206,7 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
     for (int i = 0; i < 3; ++i) t[i] = t0[i] / tn;
     cpose__essential_from_pose(R, t, E);
     double eta = cpose__relpose_cost_sqrt(Rd, E);
-    double mu = 1e-6, nu = 2.0;
+    double mu = 1e-2, nu = 2.0; /* start mildly damped (gradient-like), Newton near the minimum */
     int it = 0, converged = 0;
     while (!converged && it < maxit) {
         if (eta <= eta_floor(Rd, E)) {
@@ -215,7 +221,7 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
             for (int k = 0; k <= c; ++k) s += Rd[9 * k + c] * r[k];
             q[c] = s;
         }
-        double dmax = 0.0;
+        double dmax = 0.0, HG[25]; /* HG: the Gauss-Newton part J^T J */
         for (int a = 0; a < NP; ++a) {
             double s = 0.0;
             for (int m = 0; m < 9; ++m) s += J[NP * m + a] * r[m];
@@ -228,6 +234,7 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
                 }
                 if (b == a) D[a] = h;
                 H[NP * a + b] = H[NP * b + a] = h + h2;
+                HG[NP * a + b] = HG[NP * b + a] = h;
             }
             if (D[a] > dmax) dmax = D[a];
         }
@@ -236,11 +243,16 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
             break;
         }
         for (int a = 0; a < NP; ++a) D[a] = fmax(D[a], 1e-12 * dmax);
-        /* one damped step; raise mu until the system is positive definite */
+        /* One damped step with the exact Hessian; where it is indefinite (far from a minimum) the
+         * Gauss-Newton matrix J^T J (positive semi-definite) is used for this step instead of inflating
+         * mu, and mu is raised only if even that system is singular. */
         double d[5], A[25], ng[5];
         for (int a = 0; a < NP; ++a) ng[a] = -g[a];
         for (;;) {
             for (int i = 0; i < 25; ++i) A[i] = H[i];
+            for (int a = 0; a < NP; ++a) A[NP * a + a] += mu * D[a];
+            if (chol_solve5(A, ng, d)) break;
+            for (int i = 0; i < 25; ++i) A[i] = H[i] = HG[i];
             for (int a = 0; a < NP; ++a) A[NP * a + a] += mu * D[a];
             if (chol_solve5(A, ng, d)) break;
             mu = fmax(mu * 10.0, 1e-8);
@@ -250,6 +262,15 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
         if (!(mu < 1e30)) {
             converged = 1;
             break;
+        }
+        /* Steps longer than kMaxStep (radians on SO(3) x S^2) are shortened: the iteration stays in the
+         * basin of its start (EMMG is a local refinement of LIN) instead of jumping across minima. */
+        {
+            double dd = 0.0;
+            for (int a = 0; a < NP; ++a) dd += d[a] * d[a];
+            dd = sqrt(dd);
+            if (dd > kMaxStep)
+                for (int a = 0; a < NP; ++a) d[a] *= kMaxStep / dd;
         }
         /* model: eta(d) ~ eta + 2 g.d + d^T H d */
         double gd = 0.0, dHd = 0.0, dn = 0.0;
@@ -269,6 +290,24 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
         cpose__essential_from_pose(Rn, tnew, En);
         double etan = cpose__relpose_cost_sqrt(Rd, En);
         double act = eta - etan;
+        int shortened = 0;
+        /* A rejected step is first retried along the same direction, halved up to three times:
+         * evaluating eta is O(1) and much cheaper than a new iteration with a larger mu. */
+        for (int h = 0; h < 3 && !(act > 0.0) && pred > 1e6 * DBL_EPSILON * eta; ++h) {
+            double dh[5];
+            for (int a = 0; a < NP; ++a) d[a] *= 0.5;
+            for (int a = 0; a < NP; ++a) dh[a] = d[a];
+            cpose__relpose_retract(R, t, dh, Rn, tnew);
+            cpose__essential_from_pose(Rn, tnew, En);
+            double e2 = cpose__relpose_cost_sqrt(Rd, En);
+            gd *= 0.5;
+            dHd *= 0.25;
+            dn *= 0.25;
+            pred = -(2.0 * gd + dHd);
+            etan = e2;
+            act = eta - etan;
+            shortened = 1;
+        }
         /* At the rounding floor of eta a decrease can no longer be seen in eta itself (its error is
          * ~2 sqrt(eta) eps |Rd||e|); there the step is judged by the gradient, computed to higher
          * relative accuracy: accept it if it halves |grad|, else stop (converged). */
@@ -290,7 +329,8 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
         if (accept) {
             double rho = act / pred;
             double f = 1.0 - pow(2.0 * rho - 1.0, 3);
-            mu *= fmax(1.0 / 3.0, f);
+            if (shortened) mu = fmax(mu * 4.0, 1e-6); /* the full step was too long: damp more next time */
+            else mu *= fmax(1.0 / 3.0, f);
             nu = 2.0;
             for (int i = 0; i < 9; ++i) {
                 R[i] = Rn[i];
@@ -299,9 +339,9 @@ int cpose__relpose_emmg_sqrt(const double Rd[81], const double R0[9], const doub
             for (int i = 0; i < 3; ++i) t[i] = tnew[i];
             double old = eta;
             eta = etan;
-            if (!at_floor && act <= rel_tol * old) converged = 1;
+            if (!at_floor && !shortened && act <= rel_tol * old) converged = 1;
         } else {
-            mu *= nu;
+            mu = fmax(mu * nu, 1e-4);
             nu *= 2.0;
         }
     }
@@ -326,7 +366,8 @@ int cpose_relpose_emmg(const double *x1, const double *x2, size_t n, const cpose
     if (opt && opt->flags != 0) return CPOSE_ERR_INVALID_ARG;
     int st = cpose__relpose_check_input(x1, x2, n, init ? 5 : 7);
     if (st < 0) return res->status = st;
-    double R0[9], t0[3];
+    double R0[9], t0[3], Rd[81];
+    cpose__relpose_data_sqrt(x1, x2, n, Rd);
     if (init) {
         for (int i = 0; i < 9; ++i)
             if (!isfinite(init->R[i])) return res->status = CPOSE_ERR_NONFINITE;
@@ -339,17 +380,22 @@ int cpose_relpose_emmg(const double *x1, const double *x2, size_t n, const cpose
         for (int i = 0; i < 3; ++i) t0[i] = init->t[i];
     } else {
         cpose_relpose_result lin;
-        st = cpose_relpose_lin(x1, x2, n, &lin);
+        st = cpose__relpose_lin_sqrt(Rd, x1, x2, n, &lin);
         if (st < 0) return res->status = st;
         for (int i = 0; i < 9; ++i) R0[i] = lin.R[i];
         for (int i = 0; i < 3; ++i) t0[i] = lin.t[i];
     }
-    /* the cheirality branch is chosen on the start (eta is the same on all four) and checked at the end */
+    /* the cheirality branch is chosen on the start (eta is the same on all four; LIN's pose is already
+     * the best branch) and checked at the end */
     cpose_pose start, best;
-    int cnt = cpose__relpose_cheirality(R0, t0, x1, x2, n, &start);
-    if (cnt < 0) return res->status = cnt;
-    double Rd[81];
-    cpose__relpose_data_sqrt(x1, x2, n, Rd);
+    int cnt;
+    if (init) {
+        cnt = cpose__relpose_cheirality(R0, t0, x1, x2, n, &start);
+        if (cnt < 0) return res->status = cnt;
+    } else {
+        for (int i = 0; i < 9; ++i) start.R[i] = R0[i];
+        for (int i = 0; i < 3; ++i) start.t[i] = t0[i];
+    }
     st = cpose__relpose_emmg_sqrt(Rd, start.R, start.t, opt, res);
     if (st < 0 && st != CPOSE_ERR_NO_CONVERGENCE) return st;
     cnt = cpose__relpose_cheirality(res->R, res->t, x1, x2, n, &best);

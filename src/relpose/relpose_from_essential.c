@@ -21,18 +21,23 @@ static const double kMinParallax = 1e-9;
 static void score(const double R[9], const double t[3], const double *x1, const double *x2, size_t n,
                   size_t *front_pos, size_t *front_neg, size_t *with_parallax)
 {
+    /* written out (no calls): this loop is the O(n) part of LIN and EMMG after the data pass */
+    const double thr = kMinParallax * kMinParallax;
     size_t fp = 0, fn = 0, np = 0;
     for (size_t i = 0; i < n; ++i) {
-        double y[3], c[3], tx2[3], ty[3];
-        cpose_mat3_vec(R, x1 + 3 * i, y);
-        cpose_vec3_cross(y, x2 + 3 * i, c);
-        double c2 = cpose_vec3_dot(c, c);
-        double yy = cpose_vec3_dot(y, y), xx = cpose_vec3_dot(x2 + 3 * i, x2 + 3 * i);
-        if (!(c2 > kMinParallax * kMinParallax * yy * xx)) continue;
+        const double *p = x1 + 3 * i, *q = x2 + 3 * i;
+        double y0 = R[0] * p[0] + R[1] * p[1] + R[2] * p[2];
+        double y1 = R[3] * p[0] + R[4] * p[1] + R[5] * p[2];
+        double y2 = R[6] * p[0] + R[7] * p[1] + R[8] * p[2];
+        double c0 = y1 * q[2] - y2 * q[1], c1 = y2 * q[0] - y0 * q[2], c2 = y0 * q[1] - y1 * q[0];
+        double c2n = c0 * c0 + c1 * c1 + c2 * c2;
+        double yy = y0 * y0 + y1 * y1 + y2 * y2, xx = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+        if (!(c2n > thr * yy * xx)) continue;
         ++np;
-        cpose_vec3_cross(t, x2 + 3 * i, tx2);
-        cpose_vec3_cross(t, y, ty);
-        double s1 = -cpose_vec3_dot(tx2, c), s2 = -cpose_vec3_dot(ty, c);
+        /* s1 = -(t x x2) . c, s2 = -(t x y) . c */
+        double a0 = t[1] * q[2] - t[2] * q[1], a1 = t[2] * q[0] - t[0] * q[2], a2 = t[0] * q[1] - t[1] * q[0];
+        double b0 = t[1] * y2 - t[2] * y1, b1 = t[2] * y0 - t[0] * y2, b2 = t[0] * y1 - t[1] * y0;
+        double s1 = -(a0 * c0 + a1 * c1 + a2 * c2), s2 = -(b0 * c0 + b1 * c1 + b2 * c2);
         if (s1 > 0.0 && s2 > 0.0) ++fp;
         else if (s1 < 0.0 && s2 < 0.0) ++fn;
     }

@@ -23,7 +23,7 @@ int cpose__relpose_check_input(const double *x1, const double *x2, size_t n, siz
 void cpose__relpose_data_matrix(const double *x1, const double *x2, size_t n, double C[81]);
 
 /* Upper-triangular Rd (9 x 9 row-major, zeros below the diagonal, diagonal >= 0) with Rd^T Rd = C,
- * by Householder updates of 8 buffered rows at a time (stack memory only). */
+ * by Householder updates of 32 buffered rows at a time (stack memory only). */
 void cpose__relpose_data_sqrt(const double *x1, const double *x2, size_t n, double Rd[81]);
 
 /* eta = e^T C e and eta = |Rd e|^2 for E given as 9 entries (row-major). */
@@ -82,6 +82,15 @@ int cpose__relpose_finish(const double Rd[81], const cpose_pose *pose, int itera
  * s8 / 3 <= s8_bound (and ~ s8): DEGENERATE-level tests use s8_bound. Falls back to the Jacobi SVD when the iteration
  * converges slowly (s9 ~ s8). Either output pointer s9 / s8_bound may be NULL. */
 int cpose__relpose_smallest_vector(const double Rd[81], double e[9], double *s9, double *s8_bound);
+
+/* cpose_relpose_lin on checked input with its Rd already accumulated (Rd unused for n = 7). */
+int cpose__relpose_lin_sqrt(const double Rd[81], const double *x1, const double *x2, size_t n,
+                            cpose_relpose_result *res);
+
+/* Orthonormal basis F1, F2 of the two-dimensional (numerical) null space of Rd (7 points), by inverse
+ * subspace iteration (Jacobi SVD fallback when slow), and s7_est, an estimate of the third-smallest
+ * singular value with s7 / 6 <= s7_est (and ~ s7), for the rank test. */
+int cpose__relpose_nullspace2_sqrt(const double Rd[81], double F1[9], double F2[9], double *s7_est);
 
 /* LIN 8-point on a given Rd: closest essential E (singular values 1, 1, 0); returns 1 or DEGENERATE. */
 int cpose__essential_8pt_sqrt(const double Rd[81], double E[9]);

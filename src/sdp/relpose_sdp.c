@@ -6,10 +6,12 @@
  *   2. Local optimum: LIN (8-point; all 7-point solutions for n = 7) -> EMMG -> undamped Gauss-Newton
  *      polish to the rounding floor.
  *   3. Fast path: dual point of eq. 34 by alternating projections (sdp_fastcert.c) at that optimum.
- *   4. Otherwise the full first-order SDP (sdp_admm.c) warm-started there; extraction (sdp_extract.c),
- *      polish, certificate again.
- *   5. Otherwise a deterministic multi-start local search over 60 rotations (binary icosahedral
- *      group), polish, certificate again.
+ *   5. Otherwise (first, as it is cheap) a deterministic multi-start local search over 60 rotations
+ *      (binary icosahedral group), polish, certificate again by the fast path.
+ *   4. Otherwise the full first-order SDP: Douglas-Rachford splitting on the dual LMI (same two sets,
+ *      converges where alternating projections stall) and the moment ADMM (sdp_admm.c) warm-started
+ *      at the best point, extraction (sdp_extract.c), polish, certificate again.
+ * full_sdp = 1 skips 3 and 5: ADMM + extraction first, then Douglas-Rachford, then the search.
  * Certificate: Z = P + Q(alpha) - s S with s = eta*, Q(alpha) = eta* (G - P / eta* + S) rebuilt from
  * the final Gram matrix G; on |r| = |t| = 1, y^T S y = 1 and |y| <= 1, so for every feasible (r, t)
  *   eta - s = y^T Z y + y^T (Q(alpha) - Q_exact) y >= min(0, lambda_min(Z)) - sum_c |res_c|,
@@ -25,7 +27,7 @@
 #include "relpose/relpose_internal.h"
 #include "sdp/sdp_internal.h"
 
-enum { kPolishIt = 12, kFastIt = 300, kAdmmIt = 400, kSearchIt = 40 };
+enum { kPolishIt = 12, kFastIt = 60, kFullIt = 1500, kAdmmIt = 400, kSearchIt = 40 };
 
 typedef struct {
     double R[9], t[3], eta;
@@ -103,7 +105,7 @@ static void from_essential(cand *best, const double Rd[81], const double M[9], i
     consider(best, Rd, R, t, iters);
 }
 
-static void certify(const double P[900], const cand *c, double tol, int max_it, double eta_floor,
+static void certify(const double P[900], const cand *c, double tol, int max_it, int dr, double eta_floor,
                     certificate *ct)
 {
     double y1[30], y2[30], G[900];
@@ -114,7 +116,9 @@ static void certify(const double P[900], const cand *c, double tol, int max_it, 
     ct->lmin = -HUGE_VAL;
     ct->resid = HUGE_VAL;
     y_pair(c->R, c->t, y1, y2);
-    double eta = cpose__sdp_quad(P, y1);
+    /* eta from the square root (|Rd e|^2, relative accuracy ~1e-12), not y^T P y (absolute error
+     * ~eps lambda_max(P), i.e. ~1e-8 relative here). */
+    double eta = c->eta;
     if (eta <= eta_floor) { /* noise-free data: optimal to working precision (eta >= 0) */
         ct->certified = 1;
         ct->gap = 0.0;
@@ -123,7 +127,7 @@ static void certify(const double P[900], const cand *c, double tol, int max_it, 
         return;
     }
     cpose__sdp_cert cert;
-    if (cpose__sdp_fast_cert(P, y1, y2, eta, tol, max_it, G, &cert) < 0) return;
+    if (cpose__sdp_fast_cert(P, y1, y2, eta, tol, max_it, dr, G, &cert) < 0) return;
     ct->iterations = cert.iterations;
     ct->lmin = cert.lambda_min;
     ct->resid = cert.residual;
@@ -214,7 +218,7 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
     int st = cpose__relpose_check_input(x1, x2, n, 7);
     if (st < 0) return res->status = st;
     double gap_tol = 1e-6;
-    int max_it = kAdmmIt, full = 0;
+    int max_it = kFullIt, full = 0;
     if (opt) {
         if (isnan(opt->gap_tol) || opt->gap_tol >= 1.0) return res->status = CPOSE_ERR_INVALID_ARG;
         if (opt->gap_tol > 0.0) gap_tol = opt->gap_tol;
@@ -249,38 +253,49 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
     if (!best.valid) return res->status = CPOSE_ERR_DEGENERATE;
 
     certificate ct;
-    int path = CPOSE_SDP_PATH_FAST;
+    int path = CPOSE_SDP_PATH_FAST, cert_it = 0;
     double admm_res[2] = {0.0, 0.0};
     ct.certified = 0;
     ct.iterations = 0;
-    if (!full) certify(P, &best, gap_tol, kFastIt, eta_floor, &ct);
-    int cert_it = ct.iterations;
-    if (!ct.certified) {
-        /* 4. full first-order SDP warm-started at the local optimum's moment matrix */
-        path = CPOSE_SDP_PATH_FULL;
-        double y1[30], y2[30], X[900], Zs[900];
-        y_pair(best.R, best.t, y1, y2);
-        for (int i = 0; i < 30; ++i)
-            for (int j = 0; j < 30; ++j) X[30 * i + j] = 0.5 * (y1[i] * y1[j] + y2[i] * y2[j]);
-        double scale = best.eta > eta_floor ? best.eta : trC;
-        int k = cpose__sdp_admm(P, scale, max_it, 1e-9, X, Zs, admm_res);
-        if (k >= 0) {
-            iters += k;
-            double E[9], t[3];
-            if (cpose__sdp_extract(X, E, t, NULL) >= 0) from_essential(&best, Rd, E, &iters);
-        }
-        certify(P, &best, gap_tol, kFastIt, eta_floor, &ct);
+    if (!full) {
+        /* 3. fast path: alternating projections at the polished local optimum */
+        certify(P, &best, gap_tol, kFastIt, 0, eta_floor, &ct);
         cert_it += ct.iterations;
-    }
-    if (!ct.certified) {
-        /* 5. multi-start search (the first-order SDP converges too slowly to certify by itself) */
-        cand before = best;
-        search(&best, Rd, &iters);
-        if (best.eta < before.eta) {
-            path = CPOSE_SDP_PATH_SEARCH;
-            certify(P, &best, gap_tol, kFastIt, eta_floor, &ct);
-            cert_it += ct.iterations;
+        if (!ct.certified) {
+            /* 5 (first, it is cheap). multi-start search: a better basin is certified the same way */
+            cand before = best;
+            search(&best, Rd, &iters);
+            if (best.eta < before.eta * (1.0 - 1e-9)) {
+                path = CPOSE_SDP_PATH_SEARCH;
+                certify(P, &best, gap_tol, kFastIt, 0, eta_floor, &ct);
+                cert_it += ct.iterations;
+            }
         }
+    }
+    for (int round = 0; round < 2 && !ct.certified; ++round) {
+        /* 4. full first-order SDP: the moment ADMM (primal) locates the global basin (first round with
+         * full_sdp, second round otherwise), Douglas-Rachford on the dual LMI certifies. */
+        int use_admm = full ? (round == 0) : (round == 1);
+        cand before = best;
+        if (use_admm) {
+            double y1[30], y2[30], X[900], Zs[900];
+            y_pair(best.R, best.t, y1, y2);
+            for (int i = 0; i < 30; ++i)
+                for (int j = 0; j < 30; ++j) X[30 * i + j] = 0.5 * (y1[i] * y1[j] + y2[i] * y2[j]);
+            double scale = best.eta > eta_floor ? best.eta : trC;
+            int k = cpose__sdp_admm(P, scale, kAdmmIt, 1e-9, X, Zs, admm_res);
+            if (k >= 0) {
+                iters += k;
+                double E[9], t[3];
+                if (cpose__sdp_extract(X, E, t, NULL) >= 0) from_essential(&best, Rd, E, &iters);
+            }
+        } else if (full) {
+            search(&best, Rd, &iters);
+        }
+        if (round == 1 && !(best.eta < before.eta * (1.0 - 1e-9))) break; /* nothing new to certify */
+        path = (full || use_admm || best.eta == before.eta) ? CPOSE_SDP_PATH_FULL : CPOSE_SDP_PATH_SEARCH;
+        certify(P, &best, gap_tol, max_it, 1, eta_floor, &ct);
+        cert_it += ct.iterations;
     }
     iters += cert_it;
 
@@ -301,7 +316,7 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
         rep->certified = ct.certified;
         rep->iterations = iters;
         rep->path = path;
-        rep->primal_residual = path == CPOSE_SDP_PATH_FULL ? admm_res[0] : ct.resid;
+        rep->primal_residual = ct.resid;
         rep->dual_residual = ct.lmin < 0.0 ? -ct.lmin : 0.0;
     }
     return res->status;

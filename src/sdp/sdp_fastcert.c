@@ -42,9 +42,14 @@ static void unpack(const double v[NV], double G[900])
     }
 }
 
-/* Q (30 x 30 orthogonal, row-major) whose first two columns span {y1, y2}: product of two Householder
- * reflections. Returns 0 when y1, y2 are (numerically) dependent. */
-static int complement_basis(const double y1[30], const double y2[30], double Q[900])
+/* Two Householder reflections H_h = I - beta_h v_h v_h^T with Q = H0 H1 orthogonal and the first two
+ * columns of Q spanning {y1, y2}; U = columns 2..29 of Q. */
+typedef struct {
+    double v[2][30], beta[2];
+} hh_pair;
+
+/* Returns 0 when y1, y2 are (numerically) dependent. */
+static int complement_basis(const double y1[30], const double y2[30], hh_pair *h)
 {
     double u[2][30], n1 = 0.0;
     for (int i = 0; i < 30; ++i) n1 += y1[i] * y1[i];
@@ -58,70 +63,67 @@ static int complement_basis(const double y1[30], const double y2[30], double Q[9
     n2 = sqrt(n2);
     if (!(n2 > 1e-8 * n1)) return 0;
     for (int i = 0; i < 30; ++i) u[1][i] /= n2;
-    for (int i = 0; i < 900; ++i) Q[i] = (i % 31 == 0) ? 1.0 : 0.0;
-    double v[2][30], beta[2];
-    /* H1 maps u0 to -+e0; H2 (acting on indices >= 1) maps H1 u1 to -+e1. */
-    for (int h = 0; h < 2; ++h) {
+    /* H0 maps u0 to -+e0; H1 (acting on indices >= 1) maps H0 u1 to -+e1. */
+    for (int k = 0; k < 2; ++k) {
         double x[30];
-        for (int i = 0; i < 30; ++i) x[i] = u[h][i];
-        if (h == 1) { /* x = H1 u1 */
+        for (int i = 0; i < 30; ++i) x[i] = u[k][i];
+        if (k == 1) {
             double s = 0.0;
-            for (int i = 0; i < 30; ++i) s += v[0][i] * x[i];
-            for (int i = 0; i < 30; ++i) x[i] -= beta[0] * s * v[0][i];
+            for (int i = 0; i < 30; ++i) s += h->v[0][i] * x[i];
+            for (int i = 0; i < 30; ++i) x[i] -= h->beta[0] * s * h->v[0][i];
         }
         double nx = 0.0;
-        for (int i = h; i < 30; ++i) nx += x[i] * x[i];
+        for (int i = k; i < 30; ++i) nx += x[i] * x[i];
         nx = sqrt(nx);
-        for (int i = 0; i < 30; ++i) v[h][i] = (i < h) ? 0.0 : x[i];
-        v[h][h] += (x[h] >= 0.0) ? nx : -nx;
+        for (int i = 0; i < 30; ++i) h->v[k][i] = (i < k) ? 0.0 : x[i];
+        h->v[k][k] += (x[k] >= 0.0) ? nx : -nx;
         double vv = 0.0;
-        for (int i = 0; i < 30; ++i) vv += v[h][i] * v[h][i];
-        beta[h] = 2.0 / vv;
+        for (int i = 0; i < 30; ++i) vv += h->v[k][i] * h->v[k][i];
+        h->beta[k] = 2.0 / vv;
     }
-    /* Q = H1 H2: apply H2 then H1 to the identity from the left. */
-    for (int h = 1; h >= 0; --h)
-        for (int c = 0; c < 30; ++c) {
-            double s = 0.0;
-            for (int i = 0; i < 30; ++i) s += v[h][i] * Q[30 * i + c];
-            s *= beta[h];
-            for (int i = 0; i < 30; ++i) Q[30 * i + c] -= s * v[h][i];
-        }
     return 1;
 }
 
-/* Y = U max(U^T G U, delta) U^T with U = columns 2..29 of Q. */
-static int project_cone(const double Q[900], const double G[900], double Y[900])
+/* A <- H A H for symmetric A and H = I - beta v v^T (rank-2 update, O(n^2)). */
+static void reflect2(double A[900], const double v[30], double beta)
 {
-    double T[30 * NU], W[NU * NU], w[NU], V[NU * NU];
-    for (int i = 0; i < 30; ++i) /* T = G U */
-        for (int c = 0; c < NU; ++c) {
-            double s = 0.0;
-            for (int k = 0; k < 30; ++k) s += G[30 * i + k] * Q[30 * k + c + 2];
-            T[NU * i + c] = s;
-        }
-    for (int a = 0; a < NU; ++a) /* W = U^T T */
-        for (int b = 0; b <= a; ++b) {
-            double s = 0.0;
-            for (int k = 0; k < 30; ++k) s += Q[30 * k + a + 2] * T[NU * k + b];
-            W[NU * a + b] = s;
-            W[NU * b + a] = s;
-        }
+    double p[30], K = 0.0;
+    for (int i = 0; i < 30; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < 30; ++j) s += A[30 * i + j] * v[j];
+        p[i] = beta * s;
+        K += v[i] * p[i];
+    }
+    K *= 0.5 * beta;
+    for (int i = 0; i < 30; ++i) p[i] -= K * v[i];
+    for (int i = 0; i < 30; ++i)
+        for (int j = 0; j < 30; ++j) A[30 * i + j] -= v[i] * p[j] + p[i] * v[j];
+}
+
+/* Y = U max(U^T G U, delta) U^T: W = (Q^T G Q)[2:, 2:], one 28 x 28 eigendecomposition, eigenvalues
+ * below delta raised to delta (a low-rank correction), back-transformed by the reflections. */
+static int project_cone(const hh_pair *h, const double G[900], double Y[900])
+{
+    double A[900], W[NU * NU], w[NU], V[NU * NU];
+    for (int i = 0; i < 900; ++i) A[i] = G[i];
+    reflect2(A, h->v[0], h->beta[0]);
+    reflect2(A, h->v[1], h->beta[1]);
+    for (int a = 0; a < NU; ++a)
+        for (int b = 0; b < NU; ++b) W[NU * a + b] = A[30 * (a + 2) + b + 2];
     int st = cpose_sym_eig(W, NU, w, V);
     if (st < 0) return st;
-    /* T = U V sqrt(max(w, delta)), Y = T T^T */
-    for (int i = 0; i < 30; ++i)
-        for (int c = 0; c < NU; ++c) {
-            double s = 0.0;
-            for (int k = 0; k < NU; ++k) s += Q[30 * i + k + 2] * V[NU * k + c];
-            T[NU * i + c] = s * sqrt(w[c] > kDelta ? w[c] : kDelta);
+    for (int i = 0; i < 900; ++i) Y[i] = 0.0;
+    for (int a = 0; a < NU; ++a)
+        for (int b = 0; b < NU; ++b) Y[30 * (a + 2) + b + 2] = W[NU * a + b];
+    for (int c = 0; c < NU && w[c] < kDelta; ++c) { /* ascending: the clipped ones come first */
+        double d = kDelta - w[c];
+        for (int a = 0; a < NU; ++a) {
+            double va = d * V[NU * a + c];
+            for (int b = 0; b < NU; ++b) Y[30 * (a + 2) + b + 2] += va * V[NU * b + c];
         }
-    for (int i = 0; i < 30; ++i)
-        for (int j = 0; j <= i; ++j) {
-            double s = 0.0;
-            for (int c = 0; c < NU; ++c) s += T[NU * i + c] * T[NU * j + c];
-            Y[30 * i + j] = s;
-            Y[30 * j + i] = s;
-        }
+    }
+    reflect2(Y, h->v[1], h->beta[1]);
+    reflect2(Y, h->v[0], h->beta[0]);
     return CPOSE_OK;
 }
 
@@ -168,6 +170,10 @@ static int anderson_coeffs(double dF[M][NV], int m, const double f[NV], double g
     return 1;
 }
 
+/* Douglas-Rachford (douglas_rachford != 0): x <- x + Pi_A(2 Pi_K(x) - x) - Pi_K(x), the certificate
+ * candidate being Pi_A(Pi_K(x)); slower on easy instances, much faster where alternating projections
+ * stall (small N). Both are Anderson-accelerated. */
+
 /* Sum over classes of |class sum of Q| (the amount by which Q misses the zero-polynomial space). */
 static double zero_residual(const double Q[900])
 {
@@ -184,7 +190,7 @@ static double zero_residual(const double Q[900])
 }
 
 int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double y2[30], double eta,
-                         double tol, int max_it, double Qout[900], cpose__sdp_cert *cert)
+                         double tol, int max_it, int douglas_rachford, double Qout[900], cpose__sdp_cert *cert)
 {
     /* The state is Q (entries O(1e2)), not G = B0 + Q (entries up to lambda_max(P) / eta ~ 1e8), so
      * the zero-polynomial conditions on Q hold to ~eps |Q| rather than ~eps |G|. */
@@ -194,8 +200,9 @@ int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double 
     cert->iterations = 0;
     if (!(eta > 0.0) || !isfinite(eta)) return CPOSE_ERR_DEGENERATE;
     if (max_it < 1) max_it = 1;
-    double U[900], B0[900], G[900], Y[900], Q[900], Qn[900];
-    if (!complement_basis(y1, y2, U)) return CPOSE_ERR_DEGENERATE;
+    double B0[900], G[900], Y[900], Q[900], Qn[900], Td[900];
+    hh_pair U;
+    if (!complement_basis(y1, y2, &U)) return CPOSE_ERR_DEGENERATE;
     for (int i = 0; i < 900; ++i) B0[i] = P[i] / eta;
     for (int i = 0; i < 30; ++i) B0[31 * i] -= cpose__sdp_S_diag[i];
     for (int i = 0; i < 900; ++i) Q[i] = 0.0;
@@ -205,10 +212,12 @@ int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double 
     double best_f = HUGE_VAL;
     for (int it = 0; it < max_it; ++it) {
         for (int i = 0; i < 900; ++i) G[i] = B0[i] + Q[i];
-        int st = project_cone(U, G, Y);
+        int st = project_cone(&U, G, Y);
         if (st < 0) return st;
-        for (int i = 0; i < 900; ++i) Qn[i] = Y[i] - B0[i];
-        cpose__sdp_project_gram(Qn, zero);
+        for (int i = 0; i < 900; ++i) Qn[i] = Y[i] - B0[i];                 /* Pi_K(x) - B0 */
+        if (douglas_rachford)
+            for (int i = 0; i < 900; ++i) Td[i] = 2.0 * Qn[i] - Q[i];          /* reflection */
+        cpose__sdp_project_gram(Qn, zero);                                     /* Pi_A(Pi_K(x)) */
         for (int i = 0; i < 900; ++i) G[i] = B0[i] + Qn[i];
         cert->iterations = it + 1;
         if (cpose__sdp_chol_ok(G, 0.25 * tol)) {
@@ -222,9 +231,15 @@ int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double 
                 return CPOSE_OK;
             }
         }
+        if (douglas_rachford) { /* T(x) = x + Pi_A(2 Pi_K(x) - x) - Pi_K(x) */
+            cpose__sdp_project_gram(Td, zero);
+            for (int i = 0; i < 900; ++i) Td[i] += Q[i] - (Y[i] - B0[i]);
+        } else {
+            for (int i = 0; i < 900; ++i) Td[i] = Qn[i];
+        }
         /* Anderson mixing on the fixed-point map Q -> Pi_0(Pi_K(B0 + Q) - B0). */
         pack(Q, x);
-        pack(Qn, fx);
+        pack(Td, fx);
         double fn = 0.0;
         for (int k = 0; k < NV; ++k) {
             fx[k] -= x[k];
@@ -249,9 +264,9 @@ int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double 
                 x[k] = s;
             }
             unpack(x, Q);
-            cpose__sdp_project_gram(Q, zero);
+            if (!douglas_rachford) cpose__sdp_project_gram(Q, zero);
         } else {
-            for (int i = 0; i < 900; ++i) Q[i] = Qn[i];
+            for (int i = 0; i < 900; ++i) Q[i] = Td[i];
         }
     }
     /* Not certified: report the last point. */

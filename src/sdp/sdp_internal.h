@@ -74,9 +74,11 @@ typedef struct {
 /* Alternating projections between {U W U^T : W >= delta I} (U: complement of span{y1, y2}) and the
  * affine Gram space P / eta - S + Q(alpha), Anderson-accelerated. Q (output) is the final multiplier
  * matrix Q(alpha); the certificate is s_cert = eta (1 + min(0, lambda_min(P / eta - S + Q)) - residual).
- * Stops when lambda_min(G) >= -tol or after max_it iterations. Returns CPOSE_OK or a status. */
+ * douglas_rachford != 0: Douglas-Rachford splitting between the same two sets instead.
+ * Stops when lambda_min(G) >= -tol / 2 or after max_it iterations. Returns CPOSE_OK or a status. */
 int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double y2[30], double eta,
-                         double tol, int max_it, double Q[900], cpose__sdp_cert *cert);
+                         double tol, int max_it, int douglas_rachford, double Q[900],
+                         cpose__sdp_cert *cert);
 
 /* ---- full first-order SDP (sdp_admm.c) ---- */
 /* ADMM on the moment problem min <P / scale, X> s.t. X >= 0, X moment-consistent, <S, X> = 1,

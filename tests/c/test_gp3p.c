@@ -164,6 +164,47 @@ START_TEST(test_nullspace)
 }
 END_TEST
 
+/* cpose__gp3p_nullspace_fast against its documented contract: N built literally as the paper does
+ * (column-stacked vec(H), rows [p_i^T kron [d_i]x, -w_i]), orthonormal columns, N basis = 0. */
+START_TEST(test_nullspace_fast_contract)
+{
+    tu_rng g;
+    tu_seed(&g, 111);
+    for (int trial = 0; trial < 200; ++trial) {
+        double p[9], d[9], w[9], basis[40], N[90];
+        for (int e = 0; e < 9; ++e) { p[e] = tu_normal(&g); d[e] = tu_normal(&g); }
+        for (int i = 0; i < 3; ++i) { /* w_i = d_i x y_i is orthogonal to d_i (a Plücker moment, negated) */
+            double y[3] = { tu_normal(&g), tu_normal(&g), tu_normal(&g) };
+            cross(d + 3 * i, y, w + 3 * i);
+        }
+        for (int i = 0; i < 3; ++i) {
+            double D[9];
+            cpose_mat3_skew(d + 3 * i, D);
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c)      /* vec(H) index 3c + r' : p_c D[r][r'] */
+                    for (int rr = 0; rr < 3; ++rr) N[10 * (3 * i + r) + 3 * c + rr] = p[3 * i + c] * D[3 * r + rr];
+                N[10 * (3 * i + r) + 9] = -w[3 * i + r];
+            }
+        }
+        ck_assert_int_eq(cpose__gp3p_nullspace_fast(p, d, w, basis), CPOSE_OK);
+        for (int j = 0; j < 4; ++j) {
+            for (int r = 0; r < 9; ++r) {
+                double s = 0.0, sc = 0.0;
+                for (int e = 0; e < 10; ++e) { s += N[10 * r + e] * basis[4 * e + j]; sc += fabs(N[10 * r + e] * basis[4 * e + j]); }
+                ck_assert_double_le(fabs(s), 1e-13 * (1.0 + sc));
+            }
+            for (int l = 0; l <= j; ++l) {
+                double s = 0.0;
+                for (int e = 0; e < 10; ++e) s += basis[4 * e + j] * basis[4 * e + l];
+                ck_assert_double_le(fabs(s - (j == l ? 1.0 : 0.0)), 1e-13);
+            }
+        }
+    }
+    double p0[9] = { 1, 2, 3, 2, 4, 6, 0, 1, 0 }, d0[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, w0[9] = { 0 }, b0[40];
+    ck_assert_int_eq(cpose__gp3p_nullspace_fast(p0, d0, w0, b0), CPOSE_ERR_DEGENERATE); /* P singular */
+}
+END_TEST
+
 /* ---- stage 2: quadric coefficients vs direct evaluation of |H q|^2 - |q|^2 ---------------------- */
 START_TEST(test_quadric_coeffs)
 {
@@ -661,6 +702,7 @@ int main(void)
     TCase *tc = tcase_create("gp3p");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_nullspace);
+    tcase_add_test(tc, test_nullspace_fast_contract);
     tcase_add_test(tc, test_quadric_coeffs);
     tcase_add_test(tc, test_pep14_fill);
     tcase_add_test(tc, test_pep14_roots);

@@ -409,7 +409,17 @@ START_TEST(test_decompose_translation_along_normal)
         tu_rotation(&g, R);
         tu_unit3(&g, n);
         tu_unit3(&g, p);
-        double alpha = tu_range(&g, -3, 3), tilt = (it % 4 == 0) ? 0.0 : pow(10.0, tu_range(&g, -12, -2));
+        double pn = cpose_vec3_dot(p, n), np_ = 0;
+        for (int k = 0; k < 3; ++k) {
+            p[k] -= pn * n[k];
+            np_ += p[k] * p[k];
+        }
+        for (int k = 0; k < 3; ++k) p[k] /= sqrt(np_); /* tilt direction orthogonal to n */
+        /* alpha = -2 is the mirror configuration (H = R (I - 2 n n^T), all sigma = 1, a 2-parameter
+         * family of solutions, conditioning unbounded nearby): keep away from it */
+        double alpha;
+        do alpha = tu_range(&g, -3, 3); while (fabs(alpha + 2.0) < 0.1);
+        double tilt = (it % 4 == 0) ? 0.0 : pow(10.0, tu_range(&g, -12, -2));
         for (int k = 0; k < 3; ++k) a[k] = alpha * n[k] + tilt * p[k];
         cpose_mat3_vec(R, a, t); /* R^T t = a */
         scene S;

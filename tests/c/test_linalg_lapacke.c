@@ -13,6 +13,11 @@
 
 #include "testutil.h"
 
+/* The optional LAPACKE backend (src/lapacke/, library cpose_lapacke) is compiled into this test
+ * directly: the test links LAPACKE but not that library. */
+#include <cpose/linalg_lapacke.h>
+#include "lapacke/sym_eig_lapacke.c"
+
 #define EPS DBL_EPSILON
 
 void openblas_set_num_threads(int num_threads); /* OpenBLAS extension: keep the oracle single-threaded */
@@ -516,6 +521,11 @@ START_TEST(test_eig_vs_dgeev)
                                         &ihi, scale, &abnrm, rconde, rcondv), 0);
         for (int k = 0; k < n; ++k)
             if (wi[k] > 0.0) ck_assert(k + 1 < n && wi[k + 1] == -wi[k] && wr[k + 1] == wr[k]);
+        {   /* values only (active-window updates, no Z): the very same eigenvalues */
+            double wr2[16], wi2[16];
+            ck_assert_int_eq(cpose_eig(A, n, wr2, wi2, NULL), CPOSE_OK);
+            for (int k = 0; k < n; ++k) ck_assert(wr2[k] == wr[k] && wi2[k] == wi[k]);
+        }
         double nA = fmax(fro(A, n * n), DBL_MIN);
         match(wr, wi, lr, li, n, err);
         for (int j = 0; j < n; ++j) {
@@ -611,6 +621,37 @@ START_TEST(test_eig_vs_dgeev)
 }
 END_TEST
 
+/* ---- the LAPACKE backend of sym_eig agrees with the core kernel ------------------------ */
+
+START_TEST(test_sym_eig_lapacke_backend)
+{
+    tu_rng g;
+    tu_seed(&g, 106);
+    tu_worst ww = { "sym_eig_lapacke vs cpose_sym_eig |w - w'| / ||A||_F", 0, 0 };
+    static double A[1024], V[1024], V2[1024];
+    double w[32], w2[32];
+    for (int t = 0; t < 500; ++t) {
+        int n = 1 + t % 32;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j <= i; ++j) A[i * n + j] = A[j * n + i] = tu_normal(&g);
+        ck_assert_int_eq(cpose_sym_eig_lapacke(A, n, w, V), CPOSE_OK);
+        ck_assert_int_eq(cpose_sym_eig(A, n, w2, V2), CPOSE_OK);
+        double nA = fro(A, n * n);
+        for (int i = 0; i < n; ++i) {
+            tu_worst_update(&ww, fabs(w[i] - w2[i]) / nA);
+            ck_assert(fabs(w[i] - w2[i]) < 1e-14 * nA);
+        }
+        ck_assert(residual(A, n, w, NULL, V, n) < 1e-14);
+        ck_assert_int_eq(cpose_sym_eig_lapacke(A, n, w, NULL), CPOSE_OK);
+    }
+    tu_worst_report(&ww);
+    ck_assert_int_eq(cpose_sym_eig_lapacke(A, 33, w, V), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_sym_eig_lapacke(NULL, 3, w, V), CPOSE_ERR_INVALID_ARG);
+    A[0] = NAN;
+    ck_assert_int_eq(cpose_sym_eig_lapacke(A, 3, w, V), CPOSE_ERR_NONFINITE);
+}
+END_TEST
+
 static Suite *linalg_lapacke_suite(void)
 {
     Suite *s = suite_create("linalg_lapacke");
@@ -621,6 +662,7 @@ static Suite *linalg_lapacke_suite(void)
     tcase_add_test(tc, test_svd_vs_dgesvd);
     tcase_add_test(tc, test_lu_vs_dgetrf);
     tcase_add_test(tc, test_eig_vs_dgeev);
+    tcase_add_test(tc, test_sym_eig_lapacke_backend);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -145,6 +145,47 @@ START_TEST(test_8pt_vs_stacked_svd)
 }
 END_TEST
 
+/* The 7-point null space (inverse subspace iteration) spans the same plane as the SVD's. */
+START_TEST(test_7pt_nullspace_vs_svd)
+{
+    tu_rng g;
+    tu_seed(&g, 21);
+    static scene s;
+    tu_worst w = { "7pt null space vs Jacobi SVD (sin angle x gap/s1)", 0, 0 };
+    for (int k = 0; k < 300; ++k) {
+        make_scene(&g, 7, k % 3 == 0 ? 0.0 : 3e-3, &s);
+        if (k % 5 == 4)
+            for (int i = 0; i < 7; ++i) s.x2[3 * i] = tu_range(&g, -0.5, 0.5); /* no geometry */
+        double Rd[81], F1[9], F2[9], s7, sv[9], V[81];
+        cpose__relpose_data_sqrt(s.x1, s.x2, 7, Rd);
+        ck_assert_int_eq(cpose__relpose_nullspace2_sqrt(Rd, F1, F2, &s7), CPOSE_OK);
+        ck_assert_int_eq(cpose_svd_jacobi(Rd, 9, 9, sv, V), CPOSE_OK);
+        ck_assert_double_le(fabs(cpose_vec3_dot(F1, F1) + cpose_vec3_dot(F1 + 3, F1 + 3) + cpose_vec3_dot(F1 + 6, F1 + 6) - 1), 1e-14);
+        /* distance of F1, F2 from span(V7, V8) */
+        double worst = 0.0;
+        for (int c = 0; c < 2; ++c) {
+            const double *f = c ? F2 : F1;
+            double p7 = 0, p8 = 0, r2 = 0;
+            for (int i = 0; i < 9; ++i) {
+                p7 += f[i] * V[9 * i + 7];
+                p8 += f[i] * V[9 * i + 8];
+            }
+            for (int i = 0; i < 9; ++i) {
+                double r = f[i] - p7 * V[9 * i + 7] - p8 * V[9 * i + 8];
+                r2 += r * r;
+            }
+            worst = fmax(worst, sqrt(r2));
+        }
+        double gap = sv[6] - sv[7];
+        tu_worst_update(&w, worst * gap / sv[0]);
+        ck_assert_double_le(worst, 1e-12 * sv[0] / gap);
+        ck_assert_double_ge(s7, sv[6] / 6.0 * (1 - 1e-12));
+        ck_assert_double_le(s7, 10.0 * sv[6]);
+    }
+    tu_worst_report(&w);
+}
+END_TEST
+
 START_TEST(test_8pt_noise_free)
 {
     tu_rng g;
@@ -164,15 +205,15 @@ START_TEST(test_8pt_noise_free)
         ck_assert_double_le(fabs(s2[1] - 1.0), 1e-14);
         ck_assert_double_le(s2[2], 1e-14);
         tu_worst_update(&we, diff_sign(E, Et, 9));
-        ck_assert_double_le(diff_sign(E, Et, 9), 1e-10);
+        ck_assert_double_le(diff_sign(E, Et, 9), 1e-11);
         cpose_relpose_result res;
         ck_assert_int_eq(cpose_relpose_lin(s.x1, s.x2, s.n, &res), CPOSE_OK);
         ck_assert_int_eq(res.status, CPOSE_OK);
         ck_assert_int_eq(res.iterations, 0);
         tu_worst_update(&wr, cpose_rotation_angle(res.R, s.R));
         tu_worst_update(&wt, t_err(res.t, s.t));
-        ck_assert_double_le(cpose_rotation_angle(res.R, s.R), 1e-10);
-        ck_assert_double_le(t_err(res.t, s.t), 1e-10);
+        ck_assert_double_le(cpose_rotation_angle(res.R, s.R), 1e-11);
+        ck_assert_double_le(t_err(res.t, s.t), 1e-11);
         ck_assert_double_le(res.cost, 1e-20 * (double)s.n);
     }
     tu_worst_report(&we);
@@ -198,19 +239,21 @@ START_TEST(test_7pt_noise_free)
         cpose__essential_from_pose(s.R, s.t, Et);
         /* the paper's rule puts the true E first: it is the only pencil member with s1 = s2 */
         tu_worst_update(&we, diff_sign(E[0], Et, 9));
-        ck_assert_double_le(diff_sign(E[0], Et, 9), 1e-9);
+        ck_assert_double_le(diff_sign(E[0], Et, 9), 1e-10);
         for (int rule = 0; rule < 2; ++rule) {
             cpose_relpose_result res;
             ck_assert_int_eq(cpose_relpose_7pt(s.x1, s.x2, rule, &res), CPOSE_OK);
             tu_worst_update(&wr, cpose_rotation_angle(res.R, s.R));
-            ck_assert_double_le(cpose_rotation_angle(res.R, s.R), 1e-9);
-            ck_assert_double_le(t_err(res.t, s.t), 1e-9);
+            ck_assert_double_le(cpose_rotation_angle(res.R, s.R), 1e-11);
+            ck_assert_double_le(t_err(res.t, s.t), 1e-10);
         }
         cpose_relpose_result lin;
         ck_assert_int_eq(cpose_relpose_lin(s.x1, s.x2, 7, &lin), CPOSE_OK);
         ck_assert_double_le(cpose_rotation_angle(lin.R, s.R), 1e-9);
     }
     printf("7pt real solutions: 1: %d, 2: %d, 3: %d\n", hist[1], hist[2], hist[3]);
+    tu_worst_report(&we);
+    tu_worst_report(&wr);
     ck_assert_int_gt(hist[3], 0); /* three-solution instances are exercised */
     cpose_relpose_result res;
     make_scene(&g, 7, 0.0, &s);
@@ -477,6 +520,7 @@ int main(void)
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, test_data_matrix_streaming);
     tcase_add_test(tc, test_8pt_vs_stacked_svd);
+    tcase_add_test(tc, test_7pt_nullspace_vs_svd);
     tcase_add_test(tc, test_8pt_noise_free);
     tcase_add_test(tc, test_7pt_noise_free);
     tcase_add_test(tc, test_cheirality_four_cases);

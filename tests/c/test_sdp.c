@@ -267,8 +267,10 @@ START_TEST(test_fast_cert_known)
         double eta = cpose__sdp_quad(P, y1);
         ck_assert_double_lt(fabs(eta - 1.0), 1e-13);           /* 2 - 2 c */
         ck_assert_double_lt(fabs(cpose__sdp_quad(P, y2) - 1.0), 1e-13);
-        cpose__sdp_cert cert;
-        ck_assert_int_eq(cpose__sdp_fast_cert(P, y1, y2, eta, 1e-9, 300, Q, &cert), CPOSE_OK);
+        cpose__sdp_cert cert, cdr;
+        ck_assert_int_eq(cpose__sdp_fast_cert(P, y1, y2, eta, 1e-9, 300, 1, Q, &cdr), CPOSE_OK);
+        ck_assert_double_ge(cdr.lambda_min, -1e-9); /* Douglas-Rachford variant */
+        ck_assert_int_eq(cpose__sdp_fast_cert(P, y1, y2, eta, 1e-9, 300, 0, Q, &cert), CPOSE_OK);
         ck_assert_double_ge(cert.lambda_min, -1e-9);
         ck_assert_double_lt(cert.residual, 1e-12);
         /* rebuild Z = P + eta Q - eta S and check it on random feasible points: eta(y) - eta* >= -tol */

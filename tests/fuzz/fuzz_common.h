@@ -206,8 +206,8 @@ static inline void fz_track(const char *name, const double *a, int rows, int col
     }
 }
 
-/* Inputs whose magnitude is within a few binades of overflow or underflow: results may not be
- * representable. The contract still holds for them (success => finite output); with
+/* Inputs with a magnitude beyond 1e150 (or below 1e-150): squares overflow or underflow and results
+ * may not be representable. The contract still holds for them (success => finite output); with
  * FZ_SKIP_EXTREME=1 the harness skips the output checks on such inputs so that a long campaign
  * can go past an already-recorded overflow finding. */
 static inline int fz_extreme(const double *a, int n)

@@ -238,3 +238,21 @@ def test_deterministic(rng):
     b = cpose.gp3p(pw.copy(), d.copy(), m.copy())
     assert len(a) == len(b)
     assert all(np.array_equal(p.R, q.R) and np.array_equal(p.t, q.t) for p, q in zip(a, b))
+
+
+def test_two_parallel_lines(rng):
+    """Two parallel lines move roots to a = infinity in the paper's parametrisation (the generator
+    shows it); the solver still finds every root the oracle brackets, and the ground truth."""
+    for _ in range(60):
+        pc = rng.uniform(-250, 250, (3, 3))
+        d = rng.standard_normal((3, 3))
+        d[2] = d[1]
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        x = pc - rng.uniform(0, 100, (3, 1)) * d
+        m = np.cross(x, d)
+        R, t = rotation(rng), rng.uniform(-250, 250, 3)
+        pw = (pc - t) @ R
+        poses = cpose.gp3p(pw, d, m)
+        assert any(matches(p.R, p.t, R, t) for p in poses)
+        for Ro, to in oracle_poses(pw, d, m):
+            assert any(matches(p.R, p.t, Ro, to, 1e-5) for p in poses)

@@ -1,6 +1,6 @@
 /* C micro-benchmark of gP3P (and central P3P): median ns per solve.
  *
- * usage: bench_gp3p [--calls N] [--method pep14|octic|svd|p3p] [--central] [--callgrind N]
+ * usage: bench_gp3p [--calls N] [--method pep14|full|octic|svd|p3p] [--central] [--callgrind N]
  *   default: 200000 timed calls over 1000 distinct seeded instances of the paper's protocol
  *   (cube of side 500, random lines through random points, random rigid motion); each call is timed
  *   individually with CLOCK_MONOTONIC (blocks of 8 calls, to keep the clock overhead < 5 %).
@@ -20,7 +20,7 @@
 /* cpose__gp3p_ex is internal (src/gp3p/gp3p_internal.h); its option bit for the SVD null space: */
 int cpose__gp3p_ex(const double points_world[9], const double line_dirs[9], const double line_moments[9],
                    const double *origins, unsigned opts, cpose_pose poses[8]);
-enum { SVD_NULLSPACE = 256u };
+enum { SVD_NULLSPACE = 256u, PEP14_FULL = 512u };
 
 enum { NINST = 1000, BLOCK = 8 };
 
@@ -96,6 +96,7 @@ static int solve(const instance *I, const char *method, cpose_pose *P)
     if (!strcmp(method, "p3p")) return cpose_p3p(I->pw, I->b, P);
     if (!strcmp(method, "octic")) return cpose__gp3p_ex(I->pw, I->d, I->m, NULL, CPOSE_GP3P_OCTIC, P);
     if (!strcmp(method, "svd")) return cpose__gp3p_ex(I->pw, I->d, I->m, NULL, SVD_NULLSPACE, P);
+    if (!strcmp(method, "full")) return cpose__gp3p_ex(I->pw, I->d, I->m, NULL, PEP14_FULL, P);
     return cpose__gp3p_ex(I->pw, I->d, I->m, NULL, CPOSE_GP3P_PEP14, P);
 }
 
@@ -110,7 +111,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[a], "--central")) central = 1;
         else if (!strcmp(argv[a], "--callgrind") && a + 1 < argc) cg = atol(argv[++a]);
         else {
-            fprintf(stderr, "usage: %s [--calls N] [--method pep14|octic|svd|p3p] [--central] [--callgrind N]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--calls N] [--method pep14|full|octic|svd|p3p] [--central] [--callgrind N]\n", argv[0]);
             return 2;
         }
     }
@@ -141,10 +142,13 @@ int main(int argc, char **argv)
         }
         per[b] = (now_ns() - t0) / BLOCK;
     }
+    double mean = 0.0;
+    for (long b = 0; b < nblocks; ++b) mean += per[b];
+    mean /= (double)nblocks;
     qsort(per, (size_t)nblocks, sizeof(double), cmp_double);
-    printf("%-6s %-8s calls %ld  median %.0f ns/solve  p10 %.0f  p90 %.0f  (mean poses %.3f)\n", method,
+    printf("%-6s %-8s calls %ld  median %.0f ns/solve  p10 %.0f  p90 %.0f  mean %.0f  (mean poses %.3f)\n", method,
            central ? "central" : "general", nblocks * BLOCK, per[nblocks / 2], per[nblocks / 10],
-           per[(9 * nblocks) / 10], (double)sols / (double)(nblocks * BLOCK));
+           per[(9 * nblocks) / 10], mean, (double)sols / (double)(nblocks * BLOCK));
     free(per);
     return 0;
 }

@@ -146,64 +146,71 @@ def same_sets(RA, tA, cA, RB, tB, cB, tol=FAIL_TOL):
 
 
 # ---- solvers -------------------------------------------------------------------------------------
+CHUNK = 200
+
+
+def timed(fn, sl):
+    """Run fn(i) for i in sl; per-call time = median over chunks of CHUNK calls of the chunk time /
+    CHUNK (the machine is shared: the median discards chunks that were preempted)."""
+    out, per = [], []
+    sl = list(sl)
+    for c0 in range(0, len(sl), CHUNK):
+        chunk = sl[c0:c0 + CHUNK]
+        t0 = time.perf_counter()
+        for i in chunk:
+            out.append(fn(i))
+        per.append((time.perf_counter() - t0) / len(chunk))
+    return out, float(np.median(per))
+
+
 def run_cpose_batch(I):
-    t0 = time.perf_counter()
     R, t, c = cpose.gp3p_batch(I["pw"], I["d"], I["m"])
-    dt = time.perf_counter() - t0
-    return R, t, c, dt / len(c)
+    per = []
+    for c0 in range(0, min(len(c), 20000), 50):  # timing: median over batches of 50
+        t0 = time.perf_counter()
+        cpose.gp3p_batch(I["pw"][c0:c0 + 50], I["d"][c0:c0 + 50], I["m"][c0:c0 + 50])
+        per.append((time.perf_counter() - t0) / len(I["pw"][c0:c0 + 50]))
+    return R, t, c, float(np.median(per))
 
 
 def run_cpose_rays(I, method, sl):
-    out, t0 = [], time.perf_counter()
-    for i in sl:
-        out.append([(p.R, p.t) for p in cpose.gp3p_rays(I["pw"][i], I["x"][i], I["d"][i], method=method)])
-    return out, (time.perf_counter() - t0) / len(sl)
+    return timed(lambda i: [(p.R, p.t) for p in cpose.gp3p_rays(I["pw"][i], I["x"][i], I["d"][i], method=method)], sl)
 
 
 def run_cpose_single(I, sl):
-    t0 = time.perf_counter()
-    for i in sl:
-        cpose.gp3p(I["pw"][i], I["d"][i], I["m"][i])
-    return (time.perf_counter() - t0) / len(sl)
+    return timed(lambda i: cpose.gp3p(I["pw"][i], I["d"][i], I["m"][i]), sl)[1]
 
 
 def run_cpose_p3p(I, sl):
     if not hasattr(lib, "cpose_p3p"):
         return None, None
-    out = []
     buf = ffi.new("cpose_pose[4]")
-    t0 = time.perf_counter()
-    for i in sl:
+
+    def one(i):
         pw = np.ascontiguousarray(I["pw"][i])
         b = np.ascontiguousarray(I["pc"][i])
         n = lib.cpose_p3p(dptr(pw), dptr(b), buf)
-        out.append([(np.frombuffer(ffi.buffer(buf[j].R), dtype=np.float64).reshape(3, 3).copy(),
-                     np.frombuffer(ffi.buffer(buf[j].t), dtype=np.float64).copy()) for j in range(max(n, 0))])
-    return out, (time.perf_counter() - t0) / len(sl)
+        return [(np.frombuffer(ffi.buffer(buf[j].R), dtype=np.float64).reshape(3, 3).copy(),
+                 np.frombuffer(ffi.buffer(buf[j].t), dtype=np.float64).copy()) for j in range(max(n, 0))]
+    return timed(one, sl)
 
 
 def run_poselib_gp3p(I, sl):
-    out, t0 = [], time.perf_counter()
-    for i in sl:
-        out.append([(p.R, p.t) for p in poselib.gp3p(I["x"][i], I["d"][i], I["pw"][i])])
-    return out, (time.perf_counter() - t0) / len(sl)
+    return timed(lambda i: [(p.R, p.t) for p in poselib.gp3p(I["x"][i], I["d"][i], I["pw"][i])], sl)
 
 
 def run_poselib_p3p(I, sl):
-    out, t0 = [], time.perf_counter()
-    for i in sl:
-        out.append([(p.R, p.t) for p in poselib.p3p(I["d"][i], I["pw"][i])])
-    return out, (time.perf_counter() - t0) / len(sl)
+    return timed(lambda i: [(p.R, p.t) for p in poselib.p3p(I["d"][i], I["pw"][i])], sl)
 
 
 def run_cv2_p3p(I, sl):
     K = np.eye(3)
-    out, t0 = [], time.perf_counter()
-    for i in sl:
+
+    def one(i):
         img = I["pc"][i][:, :2] / I["pc"][i][:, 2:3]
         n, rvecs, tvecs = cv2.solveP3P(I["pw"][i], img, K, None, flags=cv2.SOLVEPNP_P3P)
-        out.append([(cv2.Rodrigues(rv)[0], tv.ravel()) for rv, tv in zip(rvecs, tvecs)])
-    return out, (time.perf_counter() - t0) / len(sl)
+        return [(cv2.Rodrigues(rv)[0], tv.ravel()) for rv, tv in zip(rvecs, tvecs)]
+    return timed(one, sl)
 
 
 # ---- main ----------------------------------------------------------------------------------------
@@ -293,6 +300,49 @@ def central_case(rng, n, res, log, perspective):
             f"{s['same_set_as_cpose_front']:.5f}  {tm * 1e6:.2f} us/call (python)")
 
 
+def interleaved_timing(rng, n, res, log):
+    """Per-call times from Python, interleaved chunk by chunk so that the (shared, noisy) machine load
+    hits every solver alike; median over chunks of CHUNK calls. 'raw' = the C function through cffi
+    without the numpy wrapper."""
+    G = instances(rng, n)
+    C = instances(rng, n, central=True, perspective=True)
+    out = ffi.new("cpose_pose[8]")
+    P, D, M, X = (np.ascontiguousarray(G[k]) for k in ("pw", "d", "m", "x"))
+    Pc, Bc = np.ascontiguousarray(C["pw"]), np.ascontiguousarray(C["pc"])
+    K = np.eye(3)
+    fns = {
+        "cpose.gp3p (PEP14)": lambda i: cpose.gp3p(P[i], D[i], M[i]),
+        "cpose.gp3p_rays octic": lambda i: cpose.gp3p_rays(P[i], X[i], D[i], method="octic"),
+        "raw cpose_gp3p (PEP14)": lambda i: lib.cpose_gp3p(dptr(P[i]), dptr(D[i]), dptr(M[i]), out),
+        "raw cpose_gp3p_rays octic": lambda i: lib.cpose_gp3p_rays(dptr(P[i]), dptr(X[i]), dptr(D[i]),
+                                                                   lib.CPOSE_GP3P_OCTIC, out),
+    }
+    if poselib is not None:
+        fns["poselib.gp3p"] = lambda i: poselib.gp3p(X[i], D[i], P[i])
+    if hasattr(lib, "cpose_p3p"):
+        fns["raw cpose_p3p"] = lambda i: lib.cpose_p3p(dptr(Pc[i]), dptr(Bc[i]), out)
+    if poselib is not None:
+        fns["poselib.p3p"] = lambda i: poselib.p3p(C["d"][i], Pc[i])
+    if cv2 is not None:
+        fns["cv2.solveP3P"] = lambda i: cv2.solveP3P(Pc[i], Bc[i][:, :2] / Bc[i][:, 2:3], K, None,
+                                                     flags=cv2.SOLVEPNP_P3P)
+    per = {k: [] for k in fns}
+    for c0 in range(0, n, CHUNK):
+        for name, fn in fns.items():
+            t0 = time.perf_counter()
+            for i in range(c0, min(n, c0 + CHUNK)):
+                fn(i)
+            per[name].append((time.perf_counter() - t0) / (min(n, c0 + CHUNK) - c0))
+    tm = {k: float(np.median(v)) * 1e6 for k, v in per.items()}
+    res["timing_us"] = tm
+    log("per-call time from Python, interleaved (median over chunks of %d):" % CHUNK)
+    for k, v in tm.items():
+        log(f"  {k:<28} {v:8.2f} us")
+    if "poselib.gp3p" in tm:
+        log(f"  ratio cpose.gp3p (PEP14) / poselib.gp3p = {tm['cpose.gp3p (PEP14)'] / tm['poselib.gp3p']:.2f}, "
+            f"octic rays / poselib.gp3p = {tm['cpose.gp3p_rays octic'] / tm['poselib.gp3p']:.2f}")
+
+
 def fmt(s):
     return (f"fail {s['failures']}/{s['trials']} ({s['failure_fraction']:.1e})  median rot {s['rot_median']:.2e}"
             f"  median t {s['t_median']:.2e}  p99 rot {s['rot_percentiles']['99']:.1e}")
@@ -312,6 +362,7 @@ def main():
     general_case(rng, args.trials, res, log)
     central_case(rng, args.trials, res, log, perspective=False)
     central_case(rng, args.trials, res, log, perspective=True)
+    interleaved_timing(rng, min(args.trials, 20000), res, log)
     os.makedirs(os.path.dirname(args.json), exist_ok=True)
     with open(args.json, "w") as f:
         json.dump(res, f, indent=1)

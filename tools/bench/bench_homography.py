@@ -82,6 +82,8 @@ def err(R, td, nrm, R0, td0, n0):
 def evaluate(S, N, tol):
     names = ["cpose", "cpose+pts", "poselib", "opencv"]
     fail = {k: 0 for k in names}
+    fail_pos = {k: 0 for k in names}  # among the scenes with det H > 0 (cameras on the same side)
+    fail_rot_pos = {k: 0 for k in names}
     fail_rot = {k: 0 for k in names}
     worst = {k: 0.0 for k in names}
     I3 = np.eye(3)
@@ -100,6 +102,7 @@ def evaluate(S, N, tol):
         cands["poselib"] = [(p.R, p.t, normals[k]) for k, p in enumerate(poses)]
         _, Rs, ts, ns = cv2.decomposeHomographyMat(H, I3)
         cands["opencv"] = [(Rs[k], ts[k].ravel(), ns[k].ravel()) for k in range(len(Rs))]
+        pos = np.linalg.det(H) > 0
         for k in names:
             best, bestR = np.inf, np.inf
             for R, td, nrm in cands[k]:
@@ -107,11 +110,13 @@ def evaluate(S, N, tol):
                 best, bestR = min(best, e), min(bestR, eR)
             if not best <= tol:
                 fail[k] += 1
+                fail_pos[k] += int(pos)
             if not bestR <= np.radians(0.01):
                 fail_rot[k] += 1
+                fail_rot_pos[k] += int(pos)
             if np.isfinite(best):
                 worst[k] = max(worst[k], best)
-    return fail, fail_rot, worst
+    return fail, fail_rot, worst, fail_pos, fail_rot_pos
 
 
 def time_python(S, reps):
@@ -156,11 +161,14 @@ def main():
     S = scenes(rng, args.trials)
     neg = float(np.mean(np.linalg.det(S["H"]) < 0))
     t0 = time.time()
-    fail, fail_rot, worst = evaluate(S, args.trials, args.tol)
+    fail, fail_rot, worst, fail_pos, fail_rot_pos = evaluate(S, args.trials, args.tol)
+    npos = int(np.sum(np.linalg.det(S["H"]) > 0))
     print(f"{args.trials} scenes (det H < 0 in {100 * neg:.1f} %), tol {args.tol:g}  [{time.time() - t0:.0f} s]")
-    print(f"{'method':<10} {'fail (tol)':>11} {'per 1e6':>9} {'fail (>0.01 deg)':>17} {'worst err':>10}")
+    print(f"{'':<10} {'all scenes':^40}  {'det H > 0 only (' + str(npos) + ')':^30}")
+    print(f"{'method':<10} {'fail (tol)':>11} {'per 1e6':>9} {'fail (>0.01 deg)':>17}  {'fail (tol)':>11} {'fail (>0.01 deg)':>17} {'worst err':>10}")
     for k in fail:
-        print(f"{k:<10} {fail[k]:11d} {1e6 * fail[k] / args.trials:9.1f} {fail_rot[k]:17d} {worst[k]:10.2e}")
+        print(f"{k:<10} {fail[k]:11d} {1e6 * fail[k] / args.trials:9.1f} {fail_rot[k]:17d}  {fail_pos[k]:11d} "
+              f"{fail_rot_pos[k]:17d} {worst[k]:10.2e}")
     tp = time_python(S, args.timing)
     tc, c_out = time_c(args.build, args.c_trials)
     print("\ntime per decomposition, median (Python call incl. binding overhead):")
@@ -174,7 +182,8 @@ def main():
     os.makedirs(os.path.dirname(args.json), exist_ok=True)
     with open(args.json, "w") as f:
         json.dump(dict(trials=args.trials, tol=args.tol, det_negative_fraction=neg, failures=fail,
-                       failures_rot_0p01deg=fail_rot, worst=worst, python_ns=tp, c_ns=tc), f, indent=1)
+                       failures_rot_0p01deg=fail_rot, worst=worst,
+                       det_positive_scenes=npos, failures_det_positive=fail_pos, failures_rot_det_positive=fail_rot_pos, python_ns=tp, c_ns=tc), f, indent=1)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@
  *   bench_minimal_callgrind METHOD NCALLS          run NCALLS calls (for callgrind: the per-call count
  *                                                  is (Ir(2N) - Ir(N)) / N, tools/bench/callgrind_minimal.sh)
  *   bench_minimal_callgrind METHOD NCALLS --time   median wall time per call over rounds
- * METHOD: p3p | gp3p_octic | gp3p_pep14 | gp3p_default | octic_only | pep14_only
+ * METHOD: p3p | gp3p_octic | gp3p_pep14 | gp3p_default | octic_only | pep14_only | p3p_persp
+ * (p3p_persp: the central case with the points in front of a pinhole camera, z in [100, 600]).
  * (octic_only / pep14_only time the root finders alone on the quadrics of the same instances).
  *
  * The instances follow the paper's protocol (Sec. V-A): camera-frame points and ray origins uniform in
@@ -49,7 +50,7 @@ typedef struct {
 
 static instance inst[NINST];
 
-static void make_instances(int central)
+static void make_instances(int central, int persp)
 {
     for (int n = 0; n < NINST; ++n) {
         instance *I = &inst[n];
@@ -68,6 +69,8 @@ static void make_instances(int central)
             t[c] = 500.0 * urand() - 250.0;
         for (int i = 0; i < 9; ++i) {
             P[i] = 500.0 * urand() - 250.0;
+            if (persp && i % 3 == 2)
+                P[i] = 100.0 + 500.0 * urand();
             I->O[i] = central ? 0.0 : 500.0 * urand() - 250.0;
         }
         for (int i = 0; i < 3; ++i) {
@@ -101,6 +104,7 @@ static double run_one(int method, const instance *I)
     case 3: n = cpose_gp3p_rays(I->X, I->O, I->D, 0u, poses); break;
     case 4: n = cpose__quadrics_octic(I->k, sol, 8); return n > 0 ? n + sol[0][0] : n;
     case 5: n = cpose__quadrics_pep14(I->k, sol, 8); return n > 0 ? n + sol[0][0] : n;
+    case 6: n = cpose_p3p(I->X, I->F, poses); break;
     default: return 0.0;
     }
     return n > 0 ? n + poses[0].t[0] : n;
@@ -114,13 +118,14 @@ static int cmp_double(const void *a, const void *b)
 
 int main(int argc, char **argv)
 {
-    static const char *names[] = {"p3p", "gp3p_octic", "gp3p_pep14", "gp3p_default", "octic_only", "pep14_only"};
+    static const char *names[] = {"p3p", "gp3p_octic", "gp3p_pep14", "gp3p_default", "octic_only", "pep14_only",
+                                  "p3p_persp"};
     if (argc < 3) {
         fprintf(stderr, "usage: %s METHOD NCALLS [--time]\n", argv[0]);
         return 2;
     }
     int method = -1;
-    for (int i = 0; i < 6; ++i)
+    for (int i = 0; i < 7; ++i)
         if (strcmp(argv[1], names[i]) == 0)
             method = i;
     const long ncalls = atol(argv[2]);
@@ -128,7 +133,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "unknown method or bad count\n");
         return 2;
     }
-    make_instances(method == 0);
+    make_instances(method == 0 || method == 6, method == 6);
     double check = 0.0;
     if (argc > 3 && strcmp(argv[3], "--time") == 0) {
         /* rounds of NINST calls; per-call time of each round; median over rounds */

@@ -1,6 +1,9 @@
 /* Micro-benchmark of the relative-pose solvers: 8-point (n = 8, 100, 1000, 10000), 7-point, LIN,
  * EMMG. Median of --trials timings (each timing averages a batch of calls), in microseconds.
- * Usage: bench_relpose [--trials N] [--json PATH] */
+ * Usage: bench_relpose [--trials N] [--json PATH] [--row I]
+ * --row I runs only row I (0-based), e.g. under valgrind --tool=callgrind for instruction counts:
+ *   valgrind --tool=callgrind --callgrind-out-file=cg.out ./bench_relpose --row 0 --trials 5
+ *   callgrind_annotate --inclusive=yes cg.out | grep cpose_essential_8pt   (divide by the calls) */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdint.h>
@@ -68,7 +71,7 @@ static int cmp_d(const void *a, const void *b)
 static volatile double sink;
 
 /* method: 0 = 8pt, 1 = 7pt, 2 = LIN, 3 = EMMG (from LIN), 4 = EMMG from a given start */
-static double time_method(int method, size_t n, int trials, int *failures)
+static double time_method(int method, size_t n, int trials, int *failures, double *best)
 {
     static double x1[3 * NMAXP], x2[3 * NMAXP];
     double *ts = malloc(sizeof(double) * (size_t)trials);
@@ -101,44 +104,47 @@ static double time_method(int method, size_t n, int trials, int *failures)
     }
     qsort(ts, (size_t)trials, sizeof(double), cmp_d);
     double med = ts[trials / 2];
+    *best = ts[0];
     free(ts);
     return med;
 }
 
 int main(int argc, char **argv)
 {
-    int trials = 51;
+    int trials = 51, only = -1;
     const char *json = NULL;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--trials") && i + 1 < argc) trials = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--json") && i + 1 < argc) json = argv[++i];
+        else if (!strcmp(argv[i], "--row") && i + 1 < argc) only = atoi(argv[++i]);
         else {
-            fprintf(stderr, "usage: %s [--trials N] [--json PATH]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--trials N] [--json PATH] [--row I]\n", argv[0]);
             return 2;
         }
     }
     if (trials < 1) trials = 1;
-    struct { const char *name; int method; size_t n; double us; int fail; } rows[] = {
-        { "essential_8pt", 0, 8, 0, 0 },    { "essential_8pt", 0, 100, 0, 0 },
-        { "essential_8pt", 0, 1000, 0, 0 }, { "essential_8pt", 0, 10000, 0, 0 },
-        { "essential_7pt", 1, 7, 0, 0 },    { "relpose_lin", 2, 8, 0, 0 },
-        { "relpose_lin", 2, 100, 0, 0 },    { "relpose_emmg(LIN start)", 3, 8, 0, 0 },
-        { "relpose_emmg(LIN start)", 3, 100, 0, 0 }, { "relpose_emmg(LIN start)", 3, 1000, 0, 0 },
-        { "relpose_emmg(given start)", 4, 100, 0, 0 },
+    struct { const char *name; int method; size_t n; double us, best; int fail; } rows[] = {
+        { "essential_8pt", 0, 8, 0, 0, 0 },    { "essential_8pt", 0, 100, 0, 0, 0 },
+        { "essential_8pt", 0, 1000, 0, 0, 0 }, { "essential_8pt", 0, 10000, 0, 0, 0 },
+        { "essential_7pt", 1, 7, 0, 0, 0 },    { "relpose_lin", 2, 8, 0, 0, 0 },
+        { "relpose_lin", 2, 100, 0, 0, 0 },    { "relpose_emmg(LIN start)", 3, 8, 0, 0, 0 },
+        { "relpose_emmg(LIN start)", 3, 100, 0, 0, 0 }, { "relpose_emmg(LIN start)", 3, 1000, 0, 0, 0 },
+        { "relpose_emmg(given start)", 4, 100, 0, 0, 0 },
     };
     const int nr = (int)(sizeof rows / sizeof rows[0]);
-    printf("%-28s %7s %12s %8s\n", "function", "n", "median_us", "fails");
+    printf("%-28s %7s %12s %10s %8s\n", "function", "n", "median_us", "min_us", "fails");
     for (int r = 0; r < nr; ++r) {
-        rows[r].us = time_method(rows[r].method, rows[r].n, trials, &rows[r].fail);
-        printf("%-28s %7zu %12.3f %8d\n", rows[r].name, rows[r].n, rows[r].us, rows[r].fail);
+        if (only >= 0 && r != only) continue;
+        rows[r].us = time_method(rows[r].method, rows[r].n, trials, &rows[r].fail, &rows[r].best);
+        printf("%-28s %7zu %12.3f %10.3f %8d\n", rows[r].name, rows[r].n, rows[r].us, rows[r].best, rows[r].fail);
     }
     if (json) {
         FILE *f = fopen(json, "w");
         if (!f) return 1;
         fprintf(f, "{\"trials\": %d, \"rows\": [\n", trials);
         for (int r = 0; r < nr; ++r)
-            fprintf(f, "  {\"function\": \"%s\", \"n\": %zu, \"median_us\": %.4f, \"failures\": %d}%s\n", rows[r].name,
-                    rows[r].n, rows[r].us, rows[r].fail, r + 1 < nr ? "," : "");
+            fprintf(f, "  {\"function\": \"%s\", \"n\": %zu, \"median_us\": %.4f, \"min_us\": %.4f, \"failures\": %d}%s\n",
+                    rows[r].name, rows[r].n, rows[r].us, rows[r].best, rows[r].fail, r + 1 < nr ? "," : "");
         fprintf(f, "]}\n");
         fclose(f);
     }

@@ -2,10 +2,11 @@
  * separately, on the paper's synthetic protocol (Section IV-A; camera placement as in
  * tools/bench/bench_relpose.py).
  *
- *   build-sdp/bench_sdp [--trials T] [--n N]...     (default T = 100, N = 12 and 1000)
+ *   build-sdp/bench_sdp [--trials T] [--n N]... [--no-full]   (default T = 100, N = 12 and 1000)
  *
- * Prints per N: median time of the default call, of full_sdp = 1, the fraction certified and the
+ * Times are the thread's CPU time. Prints per N: median time of the default call, of full_sdp = 1, the fraction certified and the
  * path histogram. The machine is shared: quote medians (or callgrind instruction counts). */
+#define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -96,7 +97,7 @@ static void config(rng_t *g, int n, double *x1, double *x2)
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts); /* CPU time: robust on a shared machine */
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -108,10 +109,11 @@ static int cmp(const void *a, const void *b)
 
 int main(int argc, char **argv)
 {
-    int trials = 100, ns[8], nn = 0;
+    int trials = 100, ns[8], nn = 0, no_full = 0;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--trials") && i + 1 < argc) trials = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--n") && i + 1 < argc && nn < 8) ns[nn++] = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--no-full")) no_full = 1; /* skip the full_sdp = 1 timing */
     }
     if (nn == 0) { ns[0] = 12; ns[1] = 1000; nn = 2; }
     if (trials < 1) trials = 1;
@@ -135,6 +137,8 @@ int main(int argc, char **argv)
                 if (rep.path >= 0 && rep.path < 4) paths[rep.path]++;
                 if (rep.path == CPOSE_SDP_PATH_FAST) fast_only[fastn++] = tf[k];
             }
+            tF[k] = 0.0;
+            if (no_full) continue;
             o.full_sdp = 1;
             t0 = now();
             st = cpose_relpose_sdp(x1, x2, (size_t)n, &o, &res, &rep);

@@ -142,7 +142,7 @@ def survey(rng):
     k = [[rng.randrange(1, PRIME) for _ in range(10)] for _ in range(3)]
     rows = product_rows(k, PRIME)
     stats = {}
-    good = []
+    good, sixteen = [], []
     for drop in itertools.combinations(range(18), 3):
         _, C0, C1, C2 = selection_mats(rows, drop)
         X = solve_mod(C0, [C2[i] + C1[i] for i in range(15)], PRIME)
@@ -155,7 +155,9 @@ def survey(rng):
         stats[key] = stats.get(key, 0) + 1
         if len(alive) == 14:
             good.append((drop, passes))
-    return stats, good
+        elif len(alive) == 16:
+            sixteen.append(drop)
+    return stats, good, sixteen
 
 
 # ---- exact rational geometric instance ---------------------------------------------------------
@@ -180,7 +182,11 @@ def geometric_instance(rng):
     nrm = (pw[1] - pw[0]).cross(pw[2] - pw[0])
     assert nrm.dot(pw[0]) != 0 and nrm != sp.zeros(3, 1)
     pc = [R * p + t for p in pw]
-    d = [sp.Matrix([rng.randint(-5, 5) or 1 for _ in range(3)]) for _ in range(3)]
+    # generic lines: no two directions parallel (two parallel lines put roots at a = infinity)
+    while True:
+        d = [sp.Matrix([rng.randint(-20, 20) for _ in range(3)]) for _ in range(3)]
+        if all(d[i].cross(d[j]) != sp.zeros(3, 1) for i, j in [(0, 1), (0, 2), (1, 2)]):
+            break
     xs = [pc[i] - rng.randint(1, 5) * d[i] for i in range(3)]
     m = [xs[i].cross(d[i]) for i in range(3)]
     # N xi = 0 with D H p + m = 0 (incidence d x p = -m), H row-major in xi[0..8], xi[9] = 1.
@@ -440,9 +446,16 @@ def main():
     rng = random.Random(20140101)
     check_quadric_formulas()
     log("eq. 30 with transposes restored: verified symbolically (the printed eq. 30 is not)")
-    stats, good = survey(rng)
+    stats, good, sixteen = survey(rng)
     log("selections of 15 of 18 products: " + ", ".join(f"{k}: {v}" for k, v in sorted(stats.items())))
     assert any(d == SELECTED_DROP for d, _ in good), "selected drop does not reduce to 14x14"
+    # the common failure mode, shown on the first 16x16 selection: two spurious finite roots
+    kk = [[rng.randint(-50, 50) or 3 for _ in range(10)] for _ in range(3)]
+    degs = {}
+    for d in sixteen[:60]:
+        degs[det_degree_mod(kk, d)] = degs.get(det_degree_mod(kk, d), 0) + 1
+    log("  16x16 selections (first 60): deg det C(a) = " + ", ".join(f"{k}: {v}" for k, v in sorted(degs.items()))
+        + " (degree > 8: spurious finite roots; 8: still two extra zero eigenvalues)")
     log(f"selected drop {SELECTED_DROP}: proving on exact data")
     alive = prove(SELECTED_DROP, rng, log)
     emit(SELECTED_DROP, alive, args.out)

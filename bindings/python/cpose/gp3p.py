@@ -13,18 +13,41 @@ __all__ = ["gp3p", "gp3p_rays", "gp3p_batch"]
 _METHODS = {None: 0, "pep14": lib.CPOSE_GP3P_PEP14, "octic": lib.CPOSE_GP3P_OCTIC}
 
 
+_POSE_SIZE = 12  # cpose_pose = {double R[9]; double t[3]}
+assert ffi.sizeof("cpose_pose") == _POSE_SIZE * 8
+
+
+def _out(k):
+    """numpy buffer for k cpose_pose structs and the pointer to pass to C."""
+    buf = np.empty((k, _POSE_SIZE))
+    return buf, ffi.cast("cpose_pose *", ffi.from_buffer(buf))
+
+
 def _poses(buf, n):
-    return [Pose._from_c(buf[i]) for i in range(n)]
+    out = []
+    for i in range(n):  # Pose without re-validating its fields: they come straight from C
+        p = Pose.__new__(Pose)
+        p.R = buf[i, :9].reshape(3, 3)
+        p.t = buf[i, 9:]
+        out.append(p)
+    return out
+
+
+def _mat33(a, name):
+    arr = np.ascontiguousarray(a, dtype=np.float64)
+    if arr.shape != (3, 3):
+        raise ValueError(f"{name}: expected shape (3, 3), got {arr.shape}")
+    return arr
 
 
 def gp3p(points_world, line_dirs, line_moments):
     """All poses (list of Pose, at most 8) with point i on Plücker line i (d_i, m_i)."""
-    P = as_array(points_world, (3, 3), "points_world")
-    D = as_array(line_dirs, (3, 3), "line_dirs")
-    M = as_array(line_moments, (3, 3), "line_moments")
-    out = ffi.new("cpose_pose[8]")
+    P = _mat33(points_world, "points_world")
+    D = _mat33(line_dirs, "line_dirs")
+    M = _mat33(line_moments, "line_moments")
+    buf, out = _out(8)
     n = check(lib.cpose_gp3p(dptr(P), dptr(D), dptr(M), out), "cpose_gp3p")
-    return _poses(out, n)
+    return _poses(buf, n)
 
 
 def gp3p_rays(points_world, origins, dirs, front_only=False, method=None):
@@ -32,13 +55,13 @@ def gp3p_rays(points_world, origins, dirs, front_only=False, method=None):
     every point ahead along its ray; method: None (library default), "pep14" or "octic"."""
     if method not in _METHODS:
         raise ValueError(f"method: expected one of {sorted(k for k in _METHODS if k)} or None, got {method!r}")
-    P = as_array(points_world, (3, 3), "points_world")
-    O = as_array(origins, (3, 3), "origins")
-    D = as_array(dirs, (3, 3), "dirs")
+    P = _mat33(points_world, "points_world")
+    O = _mat33(origins, "origins")
+    D = _mat33(dirs, "dirs")
     flags = _METHODS[method] | (lib.CPOSE_FRONT_ONLY if front_only else 0)
-    out = ffi.new("cpose_pose[8]")
+    buf, out = _out(8)
     n = check(lib.cpose_gp3p_rays(dptr(P), dptr(O), dptr(D), flags, out), "cpose_gp3p_rays")
-    return _poses(out, n)
+    return _poses(buf, n)
 
 
 def gp3p_batch(points_world, line_dirs, line_moments):
@@ -48,9 +71,8 @@ def gp3p_batch(points_world, line_dirs, line_moments):
     n = P.shape[0]
     D = as_array(line_dirs, (n, 3, 3), "line_dirs")
     M = as_array(line_moments, (n, 3, 3), "line_moments")
-    poses = np.empty((max(n, 1), 8, 12), dtype=np.float64)  # cpose_pose = {R[9], t[3]}
+    poses = np.empty((max(n, 1), 8, _POSE_SIZE), dtype=np.float64)
     counts = np.zeros(max(n, 1), dtype=np.intc)
-    assert ffi.sizeof("cpose_pose") == 12 * 8
     check(lib.cpose_gp3p_batch(dptr(P), dptr(D), dptr(M), n,
                                ffi.cast("cpose_pose *", ffi.from_buffer(poses)),
                                ffi.cast("int *", ffi.from_buffer(counts))), "cpose_gp3p_batch")

@@ -34,13 +34,13 @@ class HomographyMotion:
     def _list_from_c(cls, out, k):
         """The first k entries of a cpose_homography_motion[4], with one copy of the C buffer."""
         buf = np.frombuffer(ffi.buffer(out, k * _SIZE), dtype=np.float64).reshape(k, _SIZE // 8).copy()
+        Rs = buf[:, _OFF_R:_OFF_R + 9].reshape(k, 3, 3)
+        ts = buf[:, _OFF_T:_OFF_T + 3]
+        ns = buf[:, _OFF_N:_OFF_N + 3]
         res = []
         for i in range(k):
             m = cls.__new__(cls)
-            row = buf[i]
-            m.R = row[_OFF_R:_OFF_R + 9].reshape(3, 3)
-            m.t_over_d = row[_OFF_T:_OFF_T + 3]
-            m.normal = row[_OFF_N:_OFF_N + 3]
+            m.R, m.t_over_d, m.normal = Rs[i], ts[i], ns[i]
             m.pure_rotation = out[i].pure_rotation != 0
             res.append(m)
         return res

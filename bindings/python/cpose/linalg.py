@@ -1,7 +1,7 @@
 """numpy wrappers of the small dense linear-algebra kernels (include/cpose/linalg.h)."""
 import numpy as np
 
-from ._common import Error, Pose, as_array, check, dptr, ffi, lib
+from ._common import Pose, as_array, check, dptr, ffi, lib
 
 __all__ = ["eig", "sym_eig", "sym3_eig", "nullspace", "svd", "lu_solve", "kabsch", "nearest_rotation"]
 
@@ -103,5 +103,3 @@ def kabsch(P, Q):
     check(lib.cpose_kabsch(dptr(P), dptr(Q), P.shape[0], dptr(R), dptr(t)), "cpose_kabsch")
     return Pose(R, t)
 
-
-_ = Error  # re-exported for callers catching cpose.linalg.Error
