@@ -32,8 +32,10 @@ int cpose_homography_dlt(const double *x1, const double *x2, size_t n, double H[
 /* Four solutions of eq. 6 when x1/x2 are NULL (H taken with the caller's sign, any scale);
  * with points, only those putting the points in front of both cameras, best first. */
 /* Details of cpose_homography_decompose:
- *  - x1, x2: n x 3 homogeneous points / bearings (a point is "in front" along +x); both NULL = no points
- *    (n ignored). H is normalised by sigma2(H) > 0 (Proposition 1), so t_over_d refers to H / sigma2.
+ *  - x1, x2: n x 3 homogeneous points or bearings; a point X = rho x is in front when rho > 0 (so
+ *    x = (u, v, 1) for a pinhole camera). Both NULL = no points (n ignored); exactly one NULL, or a NULL
+ *    H / out: CPOSE_ERR_INVALID_ARG; points with n = 0: CPOSE_ERR_TOO_FEW_POINTS.
+ *    H is normalised by sigma2(H) > 0 (Proposition 1), so t_over_d refers to H / sigma2.
  *  - Without points: 4 solutions; out[0], out[1] are the two physically distinct motions with
  *    normal[2] >= 0, out[2], out[3] the same motions with (-t/d, -n). Any det(H) sign is fine
  *    (det < 0: the cameras are on opposite sides of the plane).

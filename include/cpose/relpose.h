@@ -72,11 +72,14 @@ typedef enum {
     CPOSE_RELPOSE_7PT_MIN_COST = 1         /* lowest eta of the projected E among cheirality-valid poses */
 } cpose_relpose_7pt_rule;
 
-/* LIN for n = 7 with the chosen rule, then cheirality. res->cost is eta of the essential matrix. */
+/* LIN for n = 7 with the chosen rule, then cheirality. res->cost is eta of the essential matrix.
+ * NO_SOLUTION when no candidate puts a majority of the points in front; res then holds the candidate
+ * with most points in front (a valid pose, not validated). */
 int cpose_relpose_7pt(const double *x1, const double *x2, int rule, cpose_relpose_result *res);
 
 /* LIN: 8-point for n >= 8, 7-point (paper's rule) for n = 7, then cheirality (a majority of the points
- * must be in front, else NO_SOLUTION). Returns CPOSE_OK or a negative status (also in res->status). */
+ * must be in front, else NO_SOLUTION, with res holding the best branch as for cpose_relpose_7pt).
+ * Returns CPOSE_OK or a negative status (also in res->status). */
 int cpose_relpose_lin(const double *x1, const double *x2, size_t n, cpose_relpose_result *res);
 
 /* Algebraic error eta = sum_i (x2_i^T E x1_i)^2 (eq. 9). */

@@ -17,6 +17,12 @@
  * distances, and Gauss-Newton on the three equations refines the depths to machine precision.
  * The pose follows from two orthonormal frames built on the world and camera triangles
  * (R = B_c B_w^T is a rotation to rounding by construction), t from the centroids.
+ * Numerics: everything that carries 1 - c_ij uses d_ij = |f_i - f_j|^2 / 2 (exact for unit
+ * vectors), so narrow fields of view (c -> 1) lose nothing to cancellation; the cubic's
+ * coefficients are closed forms (sympy-factored) in s, 1 - c^2 = d (2 - d) and
+ * 1 - c12 c13 c23; world edges are scaled by their largest component (any finite scene).
+ * Sensitivity: with nearly collinear world points (triangle height h << size L) every distance
+ * formulation, this one included, loses eps (L / h)^2 in the rotation about the near-line.
  * Deterministic, no heap, no state. Every returned pose has all depths > 0 and reproduces the three
  * distances to 1e-10 relative (the check before it is written out).
  */
@@ -42,7 +48,9 @@ static int refine_depths(double l[3], const double d[3], const double s[3])
         r1 = u02 * u02 + 2.0 * d[1] * l[0] * l[2] - s[1];
         r2 = u12 * u12 + 2.0 * d[2] * l[1] * l[2] - s[2];
         /* until the residual is at rounding (normally after one step from the algebraic depths) */
-        if (it == 5 || (fabs(r0) <= 4e-16 * s[0] && fabs(r1) <= 4e-16 * s[1] && fabs(r2) <= 4e-16 * s[2]))
+        if (fabs(r0) <= 4e-16 * s[0] && fabs(r1) <= 4e-16 * s[1] && fabs(r2) <= 4e-16 * s[2])
+            return 2;
+        if (it == 5)
             break;
         /* J / 2 = [[a, b, 0], [cc, 0, e], [0, f, g]], l_i - c l_j = (l_i - l_j) + d l_j */
         const double a = u01 + d[0] * l[1], b = -u01 + d[0] * l[0];
@@ -58,8 +66,6 @@ static int refine_depths(double l[3], const double d[3], const double s[3])
         const double d2 = (cc * f * r0 - a * f * r1 - b * cc * r2) * k;
         l[0] -= d0, l[1] -= d1, l[2] -= d2;
     }
-    if (fabs(r0) <= 4e-16 * s[0] && fabs(r1) <= 4e-16 * s[1] && fabs(r2) <= 4e-16 * s[2])
-        return 2;
     return fabs(r0) <= 1e-10 * s[0] && fabs(r1) <= 1e-10 * s[1] && fabs(r2) <= 1e-10 * s[2];
 }
 

@@ -4,29 +4,34 @@
  * polynomial; this is that route, as a deterministic alternative to the 14x14 eigenproblem:
  *  1. Pick the hidden variable h in {a, b, c} whose remaining pure quadratic block Q (coefficients of
  *     x^2, xy, y^2 in the three quadrics) is best conditioned (largest Hadamard ratio
- *     |det Q| / prod |row|, invariant to the scaling of each equation).
+ *     |det Q| / prod |row|, invariant to the scaling of each equation; 1e-13 at least).
  *  2. Normalise by Q^-1: E1 = x^2 + .., E2 = xy + .., E3 = y^2 + .. (linear in x, y with coefficients
  *     polynomial in h). The syzygies x E2 - y E1, y E2 - x E3 and y (x E2 - y E1), reduced modulo
  *     E1..E3, give M(h) (1, x, y)^T = 0 with det M(h) the degree-8 eliminant (derived and proved in
  *     tools/codegen/octic_codegen.py, emitted in quadrics_octic_generated.c).
- *  3. Real roots of det M by a derivative cascade (the roots of p' bracket those of p, recursively
- *     from the linear p^(7)), each by bracketed Newton. Sturm chains were tried first: in floating
- *     point they lose pairs of close roots (separation ~1e-5) on ~1e-4 of random systems, the
- *     cascade only below ~1e-8.
- *     Roots with |h| <= 1 are found on p(h), roots with |h| > 1 on the reversed polynomial
- *     u^8 p(1/u), u = 1/h, so roots near infinity (and a dropped degree, p8 = 0 <=> u = 0) are handled
- *     on a bounded interval with full relative accuracy.
+ *  3. Real roots of det M: Sturm sequences (with gcd termination: a double root counts once)
+ *     isolate them by bisection on |h| <= 2, and Newton safeguarded by the bracket converges. Only
+ *     when the Sturm counts at +-1.8 and +-infinity show roots beyond is the reversed polynomial
+ *     u^8 p(1/u), u = 1/h, searched on |u| <= 0.56, so roots near infinity (and a dropped degree,
+ *     p8 = 0 <=> u = 0) are found on a bounded interval with full relative accuracy. Leading
+ *     coefficients whose contribution on the search interval is below 1e-9 are dropped from that
+ *     search's chain (a division by them would spoil it; those roots belong to the other search).
+ *     (A derivative cascade, the roots of p' bracketing those of p, was tried as well: more robust
+ *     for clusters but 3x the instructions; clusters are handled by step 5 instead. The three-term
+ *     recurrence for evaluating the Sturm chain is cheaper but lost roots on 1e-3 of random
+ *     systems, so every member is evaluated by Horner.)
  *  4. (x, y) from the kernel of M(h) (the best-conditioned cross product of two of its rows); where
  *     M(h) has rank 1 (two solutions sharing h: an exact or numerically merged double root), both
  *     from the pencil orthogonal to its row, intersected with the conics at that h. Then Newton
- *     polish of (a, b, c) on the three original quadrics (kept only if the residual drops), accept
- *     at relative residual 1e-9, merge repeats.
+ *     polish of (a, b, c) on the three original quadrics while the relative residual is above
+ *     1e-13 (gp3p.c polishes every root again), accept at relative residual 1e-9, merge repeats.
  *  5. Clusters. Two solutions with nearly equal h make the octic's roots ill-conditioned (errors
  *     ~ eps / product of the gaps): a root may then be lost or land between two solutions. This is
- *     detected (Newton moving h by > 1e-7, two roots polishing to one solution, or a real root
- *     without an accepted solution) and the system is solved again with the next hidden variable,
- *     in which the cluster is separated; the union is returned (repeats, closer than 1e-7
- *     relative, merged). On random planted systems this second pass runs on ~0.2 % of the calls.
+ *     detected (bisection needing intervals below 1e-3 of the search to separate two roots, Newton
+ *     moving h by > 1e-7, two roots polishing to one solution, or a real root without an accepted
+ *     solution) and the system is solved again with the next hidden variable, in which the
+ *     cluster is separated; the union is returned (repeats, closer than 1e-7 relative, merged).
+ *     The second pass runs on ~2.3 % of the gP3P calls and ~3.3 % of random planted systems.
  * Limits: solutions with |h|, |x| or |y| >= 1e8 are treated as at infinity (callers pass
  * well-scaled systems, gp3p.c's solutions are O(1)).
  * Deterministic: no random pre-rotation; every branch depends only on the input.
@@ -83,8 +88,9 @@ static double normalise_poly(double *c, int *n)
 }
 
 /* The root of c (degree n) in the bracket [lo, hi] with c(lo) c(hi) < 0: Newton from the regula falsi
- * point, safeguarded by bisection. Stops when the step is at rounding level or |c(x)| is below the
- * rounding bound of its evaluation (further steps would only follow noise). */
+ * point, safeguarded by bisection. Stops when |c(x)| is below the rounding bound of its evaluation,
+ * or after a Newton step below 1e-10 relative (quadratic convergence: the new iterate is at
+ * rounding level without a further evaluation). */
 static double bracketed_root(const double *c, int n, double lo, double hi, double flo, double fhi)
 {
     double x = lo - flo * (hi - lo) / (fhi - flo);
@@ -107,11 +113,13 @@ static double bracketed_root(const double *c, int n, double lo, double hi, doubl
         else
             hi = x;
         double xn = x - f / df;
-        if (!(xn > lo && xn < hi))
+        const int newton = xn > lo && xn < hi;
+        if (!newton)
             xn = 0.5 * (lo + hi); /* Newton left the bracket (or df = 0): bisect */
         const double step = fabs(xn - x);
         x = xn;
-        if (step <= 2.0 * DBL_EPSILON * fabs(x) || step < 1e-300)
+        /* a Newton step below 1e-10 relative leaves an error ~ its square (simple root): done */
+        if ((newton && step <= 1e-10 * fabs(x)) || step < 1e-300)
             break;
     }
     return x;

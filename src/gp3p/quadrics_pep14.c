@@ -14,9 +14,16 @@
  * point are merged. A real double root may surface as a complex pair with a tiny imaginary part:
  * such pairs are tried too (eigenvector by inverse iteration at the real part).
  *
+ * Deflation (default). The zero eigenvalue is removed exactly before the QR iteration: the 8-dim
+ * invariant subspace of the finite roots is range(A^2) (see deflate), so cpose_eig runs on 8x8
+ * (2x faster end to end, and no spurious near-zero eigenvalues). When the numerical rank gap of A^2
+ * is not clear the literal 14x14 problem is solved instead (0.85 % of the paper's instances);
+ * cpose__quadrics_pep14_full always solves the literal 14x14 problem (reference).
+ *
  * Conditioning. C0 = C(a = 0) is singular when a = 0 solves the system, so C0 is badly conditioned
- * when a root has a tiny a. The roles of a, b, c are symmetric: when the 1-norm condition estimate of
- * C0 is poor, the other two choices of eigenvalue variable are tried and the best one is used.
+ * when a root has a tiny a. The roles of a, b, c are symmetric: when the pivot ratio of the LU of C0
+ * (min |u_kk| / max |u_kk|, a cheap conditioning indicator) is poor, the other two choices of
+ * eigenvalue variable are tried and the best one is used.
  */
 #include <float.h>
 #include <math.h>
@@ -27,7 +34,7 @@
 
 enum { PEP_M = 15, PEP_N = 14, PEP_MAXCAND = 2 * PEP_N };
 
-/* rcond of C0 below which the other eigenvalue variables are tried */
+/* pivot ratio of the LU of C0 below which the other eigenvalue variables are tried */
 #define PEP_RCOND_RETRY 1e-7
 /* relative quadric residual for accepting a polished candidate */
 #define PEP_ACCEPT 1e-10

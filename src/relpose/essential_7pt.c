@@ -128,15 +128,20 @@ int cpose_relpose_7pt(const double *x1, const double *x2, int rule, cpose_relpos
     if (m < 0) return res->status = m;
     double Rd[81];
     cpose__relpose_data_sqrt(x1, x2, 7, Rd);
-    int best = -1, last_err = CPOSE_ERR_NO_SOLUTION;
+    int best = -1, last_err = CPOSE_ERR_NO_SOLUTION, fallback = -1, fallback_cnt = 0;
     double best_cost = HUGE_VAL;
-    cpose_pose best_pose;
+    cpose_pose best_pose, fallback_pose;
     for (int j = 0; j < m; ++j) {
         cpose_pose p;
-        int cnt = cpose_relpose_from_essential(E[j], x1, x2, 7, &p);
+        int cnt = cpose__relpose_pose_from_essential(E[j], x1, x2, 7, &p);
         if (cnt < 0) {
             last_err = cnt;
             continue;
+        }
+        if (fallback < 0 || cnt > fallback_cnt) { /* most points in front, first in rule order on ties */
+            fallback = j;
+            fallback_cnt = cnt;
+            fallback_pose = p;
         }
         if (2 * cnt <= 7) continue; /* cheirality: a majority in front */
         double cost = cpose__relpose_cost_sqrt(Rd, E[j]);
@@ -147,6 +152,10 @@ int cpose_relpose_7pt(const double *x1, const double *x2, int rule, cpose_relpos
         }
         if (rule == CPOSE_RELPOSE_7PT_SINGULAR_VALUES) break; /* candidates are sorted by the rule */
     }
-    if (best < 0) return res->status = last_err;
-    return cpose__relpose_finish(Rd, &best_pose, 0, res);
+    if (best >= 0) return cpose__relpose_finish(Rd, &best_pose, 0, res);
+    if (fallback < 0) return res->status = last_err;
+    /* no candidate with a majority in front: res keeps the best one, flagged as not validated */
+    int st = cpose__relpose_finish(Rd, &fallback_pose, 0, res);
+    if (st < 0) return st;
+    return res->status = CPOSE_ERR_NO_SOLUTION;
 }

@@ -368,6 +368,8 @@ int cpose_relpose_emmg(const double *x1, const double *x2, size_t n, const cpose
     if (st < 0) return res->status = st;
     double R0[9], t0[3], Rd[81];
     cpose__relpose_data_sqrt(x1, x2, n, Rd);
+    for (int i = 0; i < 81; ++i) /* finite input whose products overflow */
+        if (!isfinite(Rd[i])) return res->status = CPOSE_ERR_NONFINITE;
     if (init) {
         for (int i = 0; i < 9; ++i)
             if (!isfinite(init->R[i])) return res->status = CPOSE_ERR_NONFINITE;
@@ -379,9 +381,12 @@ int cpose_relpose_emmg(const double *x1, const double *x2, size_t n, const cpose
         if (st < 0) return res->status = st;
         for (int i = 0; i < 3; ++i) t0[i] = init->t[i];
     } else {
-        cpose_relpose_result lin;
+        cpose_relpose_result lin = { { 0 }, { 0 }, { 0 }, 0.0, 0, 0 };
         st = cpose__relpose_lin_sqrt(Rd, x1, x2, n, &lin);
-        if (st < 0) return res->status = st;
+        /* LIN without a majority in front still gives a pose to refine; EMMG validates at the end */
+        if (st < 0 && st != CPOSE_ERR_NO_SOLUTION) return res->status = st;
+        if (!cpose_mat3_is_rotation(lin.R, 1e-9) || !isfinite(lin.cost)) /* no usable LIN pose */
+            return res->status = isfinite(lin.cost) ? CPOSE_ERR_DEGENERATE : CPOSE_ERR_NONFINITE;
         for (int i = 0; i < 9; ++i) R0[i] = lin.R[i];
         for (int i = 0; i < 3; ++i) t0[i] = lin.t[i];
     }
@@ -397,7 +402,8 @@ int cpose_relpose_emmg(const double *x1, const double *x2, size_t n, const cpose
         for (int i = 0; i < 3; ++i) start.t[i] = t0[i];
     }
     st = cpose__relpose_emmg_sqrt(Rd, start.R, start.t, opt, res);
-    if (st < 0 && st != CPOSE_ERR_NO_CONVERGENCE) return st;
+    if (st < 0 && st != CPOSE_ERR_NO_CONVERGENCE) /* the result failed its finite / manifold check */
+        return res->status = isfinite(res->cost) ? CPOSE_ERR_DEGENERATE : CPOSE_ERR_NONFINITE;
     cnt = cpose__relpose_cheirality(res->R, res->t, x1, x2, n, &best);
     if (cnt < 0) return res->status = cnt;
     double d = 0.0;
@@ -406,7 +412,7 @@ int cpose_relpose_emmg(const double *x1, const double *x2, size_t n, const cpose
     if (d > 0.0) { /* another branch of the same E keeps more points in front */
         int its = res->iterations, conv = res->status;
         st = cpose__relpose_finish(Rd, &best, its, res);
-        if (st < 0) return st;
+        if (st < 0) return res->status = isfinite(res->cost) ? CPOSE_ERR_DEGENERATE : CPOSE_ERR_NONFINITE;
         res->status = conv;
     }
     /* no majority in front (very noisy data): res keeps the local minimum, flagged as not validated */

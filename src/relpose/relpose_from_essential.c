@@ -71,14 +71,11 @@ int cpose__relpose_cheirality(const double R[9], const double t[3], const double
     return (int)(cnt[k] > (size_t)0x7fffffff ? 0x7fffffff : cnt[k]);
 }
 
-int cpose_relpose_from_essential(const double E[9], const double *x1, const double *x2, size_t n,
-                                 cpose_pose *pose)
+int cpose__relpose_pose_from_essential(const double E[9], const double *x1, const double *x2, size_t n,
+                                       cpose_pose *pose)
 {
-    if (!E || !pose) return CPOSE_ERR_INVALID_ARG;
-    int st = cpose__relpose_check_input(x1, x2, n, 1);
-    if (st < 0) return st;
     double U[9], V[9], s[3];
-    st = cpose__essential_project(E, U, V, s, NULL);
+    int st = cpose__essential_project(E, U, V, s, NULL);
     if (st < 0) return st;
     /* R = U W V^T with W = [0 -1 0; 1 0 0; 0 0 1], t = u3 */
     double UW[9], R[9];
@@ -89,8 +86,17 @@ int cpose_relpose_from_essential(const double E[9], const double *x1, const doub
     }
     cpose_mat3_mul_nt(UW, V, R);
     double t[3] = { U[2], U[5], U[8] };
+    return cpose__relpose_cheirality(R, t, x1, x2, n, pose);
+}
+
+int cpose_relpose_from_essential(const double E[9], const double *x1, const double *x2, size_t n,
+                                 cpose_pose *pose)
+{
+    if (!E || !pose) return CPOSE_ERR_INVALID_ARG;
+    int st = cpose__relpose_check_input(x1, x2, n, 1);
+    if (st < 0) return st;
     cpose_pose best;
-    int cnt = cpose__relpose_cheirality(R, t, x1, x2, n, &best);
+    int cnt = cpose__relpose_pose_from_essential(E, x1, x2, n, &best);
     if (cnt < 0) return cnt;
     if (cnt == 0) return CPOSE_ERR_NO_SOLUTION;
     *pose = best;

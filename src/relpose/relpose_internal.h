@@ -46,6 +46,11 @@ int cpose__essential_project(const double M[9], double U[9], double V[9], double
 int cpose__relpose_cheirality(const double R[9], const double t[3], const double *x1, const double *x2,
                               size_t n, cpose_pose *best);
 
+/* The best of the four (R, t) of E (as cpose_relpose_from_essential, input not re-checked): returns
+ * the number of points in front (>= 0, the pose is written even for 0) or a negative status. */
+int cpose__relpose_pose_from_essential(const double E[9], const double *x1, const double *x2, size_t n,
+                                       cpose_pose *pose);
+
 /* Orthonormal basis b1, b2 of the tangent plane of S^2 at the unit vector t (t, b1, b2 right-handed). */
 void cpose__sphere_basis(const double t[3], double b1[3], double b2[3]);
 

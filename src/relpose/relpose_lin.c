@@ -10,10 +10,13 @@ int cpose__relpose_lin_sqrt(const double Rd[81], const double *x1, const double 
     int st = cpose__essential_8pt_sqrt(Rd, E);
     if (st < 0) return res->status = st;
     cpose_pose p;
-    int cnt = cpose_relpose_from_essential(E, x1, x2, n, &p);
+    int cnt = cpose__relpose_pose_from_essential(E, x1, x2, n, &p);
     if (cnt < 0) return res->status = cnt;
-    if (2 * (size_t)cnt <= n) return res->status = CPOSE_ERR_NO_SOLUTION; /* no majority in front */
-    return cpose__relpose_finish(Rd, &p, 0, res);
+    st = cpose__relpose_finish(Rd, &p, 0, res);
+    if (st < 0) return st;
+    /* no majority in front: res keeps the best branch, flagged as not validated */
+    if (2 * (size_t)cnt <= n) res->status = CPOSE_ERR_NO_SOLUTION;
+    return res->status;
 }
 
 int cpose_relpose_lin(const double *x1, const double *x2, size_t n, cpose_relpose_result *res)

@@ -91,7 +91,7 @@ static int pose_of_essential(const double M[9], double R[9], double t[3])
 
 static void from_essential(cand *best, const double Rd[81], const double M[9], int *iters)
 {
-    double R[9], t[3], eta;
+    double R[9], t[3];
     if (pose_of_essential(M, R, t) < 0) return;
     cpose_relpose_result em;
     if (cpose__relpose_emmg_sqrt(Rd, R, t, NULL, &em) >= 0 || em.status == CPOSE_ERR_NO_CONVERGENCE) {
@@ -101,7 +101,6 @@ static void from_essential(cand *best, const double Rd[81], const double M[9], i
             *iters += em.iterations;
         }
     }
-    (void)eta;
     consider(best, Rd, R, t, iters);
 }
 

@@ -162,8 +162,8 @@ static inline void fz_perturb(fz_in *in, double *a, int rows, int w)
 /* ---- contract checks ------------------------------------------------------------------------ */
 static const char *fz_where = "?";
 static int fz_cur_sel;
-/* Up to 4 tracked input arrays, dumped on a violation when FZ_DUMP is set. */
-static struct { const char *name; const double *a; int rows, cols; } fz_tracked[4];
+/* Up to 8 tracked input arrays, dumped on a violation when FZ_DUMP is set. */
+static struct { const char *name; const double *a; int rows, cols; } fz_tracked[8];
 static int fz_ntracked;
 static void fz_dump_tracked(void);
 
@@ -197,7 +197,7 @@ static void fz_dump_tracked(void)
 
 static inline void fz_track(const char *name, const double *a, int rows, int cols)
 {
-    if (fz_ntracked < 4) {
+    if (fz_ntracked < 8) {
         fz_tracked[fz_ntracked].name = name;
         fz_tracked[fz_ntracked].a = a;
         fz_tracked[fz_ntracked].rows = rows;

@@ -179,6 +179,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         cpose_relpose_result res;
         memset(&res, 0xA5, sizeof res);
+        if (ip) { fz_track("init.R", ip->R, 3, 3); fz_track("init.t", ip->t, 1, 3); }
+        double optv[3] = {op ? op->max_iterations : -999, op ? op->rel_tol : -999, op ? (double)op->flags : -999};
+        fz_track("opt(max_it,rel_tol,flags; -999: NULL)", optv, 1, 3);
         int r = cpose_relpose_emmg(a1, a2, n, ip, op, null_arg == 3 ? NULL : &res);
         static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_TOO_FEW_POINTS, CPOSE_ERR_NONFINITE,
                                  CPOSE_ERR_DEGENERATE, CPOSE_ERR_NO_SOLUTION, CPOSE_ERR_NO_CONVERGENCE, 0};

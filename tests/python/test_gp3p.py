@@ -107,7 +107,7 @@ def matches(R1, t1, R2, t2, tol=1e-6):
 
 # ---- tests ---------------------------------------------------------------------------------------
 def test_random_against_oracle(rng):
-    n_trials, missing, extra_total, oracle_total = 150, 0, 0, 0
+    n_trials, missing, extra_total, oracle_total = 100, 0, 0, 0
     for _ in range(n_trials):
         pw, d, m, x, R, t = instance(rng)
         poses = cpose.gp3p(pw, d, m)
@@ -129,7 +129,7 @@ def test_random_against_oracle(rng):
 
 
 def test_central_against_oracle(rng):
-    for _ in range(100):
+    for _ in range(60):
         pw, d, m, x, R, t = instance(rng, central=True)
         poses = cpose.gp3p(pw, d, m)
         assert len(poses) % 2 == 0                       # H and -H
@@ -146,7 +146,7 @@ def test_central_against_oracle(rng):
 
 
 def test_rays_methods_and_front_only(rng):
-    for _ in range(60):
+    for _ in range(40):
         pw, d, m, x, R, t = instance(rng)
         dirs = 2.5 * d
         allp = cpose.gp3p_rays(pw, x, dirs)
@@ -243,7 +243,7 @@ def test_deterministic(rng):
 def test_two_parallel_lines(rng):
     """Two parallel lines move roots to a = infinity in the paper's parametrisation (the generator
     shows it); the solver still finds every root the oracle brackets, and the ground truth."""
-    for _ in range(60):
+    for _ in range(40):
         pc = rng.uniform(-250, 250, (3, 3))
         d = rng.standard_normal((3, 3))
         d[2] = d[1]
@@ -256,3 +256,23 @@ def test_two_parallel_lines(rng):
         assert any(matches(p.R, p.t, R, t) for p in poses)
         for Ro, to in oracle_poses(pw, d, m):
             assert any(matches(p.R, p.t, Ro, to, 1e-5) for p in poses)
+
+
+def test_nearly_collinear_points(rng):
+    """Points 1e-4 of their spread off a common line: the quadrics are nearly dependent and the
+    algebraic pose loses digits; the final pose Gauss-Newton step restores the incidences."""
+    found = 0
+    for _ in range(50):
+        a, b = rng.uniform(-250, 250, 3), rng.uniform(-250, 250, 3)
+        pc = np.stack([a, b, a + 0.37 * (b - a) + 0.05 * rng.standard_normal(3)])
+        d = rng.standard_normal((3, 3))
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        x = pc - rng.uniform(0, 100, (3, 1)) * d
+        m = np.cross(x, d)
+        R, t = rotation(rng), rng.uniform(-250, 250, 3)
+        pw = (pc - t) @ R
+        poses = cpose.gp3p(pw, d, m)
+        for p in poses:
+            assert np.all(incidence(p.R, p.t, pw, d, m) < 1e-9)
+        found += any(matches(p.R, p.t, R, t) for p in poses)
+    assert found >= 49

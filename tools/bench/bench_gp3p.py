@@ -146,7 +146,7 @@ def same_sets(RA, tA, cA, RB, tB, cB, tol=FAIL_TOL):
 
 
 # ---- solvers -------------------------------------------------------------------------------------
-CHUNK = 200
+CHUNK = 10  # short chunks: each fits in one scheduler slice on the loaded machine
 
 
 def timed(fn, sl):

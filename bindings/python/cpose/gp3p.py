@@ -20,24 +20,27 @@ assert ffi.sizeof("cpose_pose") == _POSE_SIZE * 8
 def _out(k):
     """numpy buffer for k cpose_pose structs and the pointer to pass to C."""
     buf = np.empty((k, _POSE_SIZE))
-    return buf, ffi.cast("cpose_pose *", ffi.from_buffer(buf))
+    return buf, ffi.from_buffer("cpose_pose[]", buf)
 
 
 def _poses(buf, n):
     out = []
+    R = buf[:n, :9].reshape(n, 3, 3)
+    t = buf[:n, 9:]
     for i in range(n):  # Pose without re-validating its fields: they come straight from C
         p = Pose.__new__(Pose)
-        p.R = buf[i, :9].reshape(3, 3)
-        p.t = buf[i, 9:]
+        p.R = R[i]
+        p.t = t[i]
         out.append(p)
     return out
 
 
 def _mat33(a, name):
+    """(3,3) float64 C-contiguous array and a double* view of it."""
     arr = np.ascontiguousarray(a, dtype=np.float64)
     if arr.shape != (3, 3):
         raise ValueError(f"{name}: expected shape (3, 3), got {arr.shape}")
-    return arr
+    return ffi.from_buffer("double[]", arr)
 
 
 def gp3p(points_world, line_dirs, line_moments):
@@ -46,7 +49,7 @@ def gp3p(points_world, line_dirs, line_moments):
     D = _mat33(line_dirs, "line_dirs")
     M = _mat33(line_moments, "line_moments")
     buf, out = _out(8)
-    n = check(lib.cpose_gp3p(dptr(P), dptr(D), dptr(M), out), "cpose_gp3p")
+    n = check(lib.cpose_gp3p(P, D, M, out), "cpose_gp3p")
     return _poses(buf, n)
 
 
@@ -60,7 +63,7 @@ def gp3p_rays(points_world, origins, dirs, front_only=False, method=None):
     D = _mat33(dirs, "dirs")
     flags = _METHODS[method] | (lib.CPOSE_FRONT_ONLY if front_only else 0)
     buf, out = _out(8)
-    n = check(lib.cpose_gp3p_rays(dptr(P), dptr(O), dptr(D), flags, out), "cpose_gp3p_rays")
+    n = check(lib.cpose_gp3p_rays(P, O, D, flags, out), "cpose_gp3p_rays")
     return _poses(buf, n)
 
 

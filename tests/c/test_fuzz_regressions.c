@@ -1,0 +1,155 @@
+/* Regression tests for the findings of the fuzz campaign (tests/fuzz/, tools/bench/results/reliability.md):
+ * each input is the minimised (or verbatim, 17 significant digits) reproducer of a contract violation.
+ * A test checks the contract, not a particular answer: a documented error status, or a success whose
+ * outputs are finite, whose rotations are rotations and whose poses satisfy the solver's equations.
+ * They fail until the module owner fixes the bug (see the report). */
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static int documented(int r, const int *ok)
+{
+    if (r >= 0) return 1;
+    for (; *ok; ++ok)
+        if (*ok == r) return 1;
+    return 0;
+}
+
+static double rot_err(const double R[9])
+{
+    double RtR[9], e = 0;
+    cpose_mat3_mul_tn(R, R, RtR);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) e = fmax(e, fabs(RtR[3 * i + j] - (i == j)));
+    return e;
+}
+
+/* P3P, one world point 1e16 away from the others (fuzz_gp3p, entry p3p): returned 1 pose with a point
+ * off its bearing by 81 degrees (sin 0.988), earlier also |R^T R - I| = 7e-4. */
+START_TEST(test_p3p_far_point)
+{
+    const double pw[2][9] = {
+        {4.9406564584124654e-324, -15.375, 4.9406564584124654e-324, 13.125, 15, 0.89846076474472414,
+         -0.24035767677234948, -0.8090016587506933, 10000000000000000},
+        {0, -15.375, 0, 13.125, 15, 0.89846076474472414, -0.24035767677234948, -0.8090016587506933, 1e16}};
+    const double b[9] = {-1.011436225889347, -0.19638069400694375, 11.5, -0.0, 8.375, -1.0073257767829269,
+                         5, 14.5, 0.8488413478015967};
+    static const int ok[] = {CPOSE_ERR_DEGENERATE, CPOSE_ERR_NONFINITE, 0};
+    for (int v = 0; v < 2; ++v) {
+        cpose_pose P[4];
+        int r = cpose_p3p(pw[v], b, P);
+        ck_assert_msg(documented(r, ok), "p3p returned undocumented %d", r);
+        for (int q = 0; q < r; ++q) {
+            ck_assert_msg(rot_err(P[q].R) <= 1e-9, "pose %d: |R^T R - I| = %.3e", q, rot_err(P[q].R));
+            for (int i = 0; i < 3; ++i) {
+                double pc[3], c[3];
+                cpose_mat3_vec(P[q].R, pw[v] + 3 * i, pc);
+                for (int k = 0; k < 3; ++k) pc[k] += P[q].t[k];
+                cpose_vec3_cross(pc, b + 3 * i, c);
+                double s = cpose_vec3_norm(c) / (cpose_vec3_norm(pc) * cpose_vec3_norm(b + 3 * i));
+                ck_assert_msg(s <= 1e-6 && cpose_vec3_dot(pc, b + 3 * i) > 0,
+                              "variant %d pose %d: point %d off its bearing (sin = %.3e)", v, q, i, s);
+            }
+        }
+    }
+}
+END_TEST
+
+/* 8-point with 27 correspondences, one of them an outlier at -3.97e15 (fuzz_relpose, essential_8pt):
+ * returned CPOSE_ERR_NO_CONVERGENCE, which the header does not document for cpose_essential_8pt. */
+static const double e8_x1[81] = {
+    -0.36170024688817032, 0.0013919424313472335, 1,
+    -0.094016000484056048, -0.081533221932973132, 1,
+    -0.40598656213662293, -0.33432026178614332, 1,
+    -0.038973390515390081, 0.15363528682407032, 1,
+    0.21979524289087876, 0.12282699953062504, 1,
+    -0.10591217300388189, -0.42837809950384226, 1,
+    0.16745185228421217, -0.13330150004109889, 1,
+    -0.061258489020001465, -0.56740913928857972, 1,
+    0.017978111985939592, -0.16253796198075537, 1,
+    0.031078611779072212, 0.075422998392255414, 1,
+    -0.052288954427637216, -0.18783262206322565, 1,
+    -0.1496526336186301, -0.13228283831254201, 1,
+    0.28891113130571489, -0.58290796944201939, 1,
+    -0.070372831432742894, -0.13342755255089486, 1,
+    -0.24246430274132771, 0.042169417592691182, 1,
+    -0.31285770092564669, 0.15929361315747625, 1,
+    -0.95382694465561535, 0.71667721954166497, 1,
+    0.27446198756085621, -0.079541479147685876, 1,
+    -0.022984549662630808, 0.10404182162484381, 1,
+    -0.14730743056278267, -0.01209526408382124, 1,
+    -0.28728509986713302, -0.34400423297476512, 1,
+    -0.12886974179601693, -0.07088389913493727, 1,
+    -0.32673219839980272, 0.0073423113021146699, 1,
+    0.10081859425106203, -0.40042980841505454, 1,
+    0.42474862253847673, -0.46649946102251755, 1,
+    0.029707085278643849, -0.14544601724556899, 1,
+    -0.71579702910358556, 0.26259251903198055, 1,
+};
+static const double e8_x2[81] = {
+    -0.32875449810637186, -0.059846472003237859, 1,
+    -0.091273096312532262, -0.150039555952346, 1,
+    -0.38731197490763064, -0.35841710721221481, 1,
+    -3971513081318202, 0.057863241042209072, 1,
+    0.20331486521479666, 0.015184972958933207, 1,
+    -0.1194914204284942, -0.45004432644522863, 1,
+    0.14071104800173623, -0.21030676401172516, 1,
+    -0.093673585875545889, -0.61070890534877054, 1,
+    0.0049783322073657862, 0.22347137310222445, 1,
+    0.030486492921920148, -0.015995592422325663, 1,
+    -0.059795989215277456, -0.24783999851577035, 1,
+    -0.13308395183154584, -0.17704468670223289, 1,
+    0.23615555014458359, -0.65443795312045749, 1,
+    -0.072064738257120994, -0.19559750747222887, 1,
+    -0.21752874613678688, -0.030003713458781091, 1,
+    -0.27274256696417964, 0.078816722977238171, 1,
+    -0.70785637823431224, 0.53360419406289727, 1,
+    0.24424975544549601, -0.17181626043377532, 1,
+    -0.016171687429071942, 0.01262120153162319, 1,
+    -0.13369266562189167, -0.083435508343548459, 1,
+    -0.28515560327009709, -0.37985280341476602, 1,
+    -0.1204637525394863, -0.1365085450163733, 1,
+    -0.28759869575320179, -0.054727413914180852, 1,
+    0.066472223123114738, -0.45220759714915193, 1,
+    0.35386690711304969, -0.52568519117646018, 1,
+    0.016658950539380404, -0.21429382743596734, 1,
+    -0.58230072227609242, 0.18060839604331486, 1,
+};
+
+START_TEST(test_8pt_outlier_status)
+{
+    double E[9];
+    static const int ok[] = {CPOSE_ERR_TOO_FEW_POINTS, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, 0};
+    int r = cpose_essential_8pt(e8_x1, e8_x2, 27, E);
+    ck_assert_msg(documented(r, ok), "cpose_essential_8pt returned undocumented status %d (%s)", r, cpose_status_str(r));
+    if (r >= 0)
+        for (int i = 0; i < 9; ++i) ck_assert(isfinite(E[i]));
+}
+END_TEST
+
+/* Algebraic error with finite input whose products overflow: returned CPOSE_OK with eta = NaN
+ * (x2[2] * E[2][0] * x1[0] = 0 * 1e300 * 1e16) and with eta = +Inf (data x 1e150). */
+START_TEST(test_algebraic_error_overflow)
+{
+    const double x1[3] = {1e16, 0, 1}, x2[3] = {1e16, 0, 0}, E[9] = {0, 0, 0, 0, 0, 0, 1e300, 0, 0};
+    double eta = 0;
+    int r = cpose_relpose_algebraic_error(x1, x2, 1, E, &eta);
+    ck_assert_msg(r < 0 || isfinite(eta), "status %d with eta = %g", r, eta);
+    const double y1[6] = {1e150, 2e150, 1e150, -1e150, 0.5e150, 1e150}, y2[6] = {1.1e150, 2e150, 1e150, -1e150, 0.4e150, 1e150};
+    const double E2[9] = {0, -1, 0.2, 1, 0, -0.3, -0.1, 0.3, 0};
+    r = cpose_relpose_algebraic_error(y1, y2, 2, E2, &eta);
+    ck_assert_msg(r < 0 || isfinite(eta), "status %d with eta = %g (data x 1e150)", r, eta);
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("fuzz_regressions");
+    TCase *tc = tcase_create("fuzz_regressions");
+    tcase_add_test(tc, test_p3p_far_point);
+    tcase_add_test(tc, test_8pt_outlier_status);
+    tcase_add_test(tc, test_algebraic_error_overflow);
+    suite_add_tcase(s, tc);
+    return tu_run_suite(s);
+}
