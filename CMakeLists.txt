@@ -42,7 +42,8 @@ file(GLOB CPOSE_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/c
 # One object library, two archives: static and shared share the compiled objects (PIC).
 add_library(cpose_objects OBJECT ${CPOSE_SOURCES})
 set_target_properties(cpose_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(cpose_objects PRIVATE ${CPOSE_WARNINGS})
+# The core never reads errno, so libm calls such as sqrt may compile to single instructions.
+target_compile_options(cpose_objects PRIVATE ${CPOSE_WARNINGS} -fno-math-errno)
 target_include_directories(cpose_objects PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)

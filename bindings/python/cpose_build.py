@@ -43,7 +43,7 @@ ffibuilder.set_source(
     "#include <cpose/cpose.h>\n",
     sources=[os.path.relpath(s, HERE) if os.path.commonpath([s, HERE]) == HERE else s for s in _sources()],
     include_dirs=[INCLUDE, SRC],
-    extra_compile_args=["-std=c99", "-O2"],
+    extra_compile_args=["-std=c99", "-O3", "-fno-math-errno"],  # as the CMake build of the core
     libraries=["m"],
     # In-place development builds only: link even while some declared functions are not written
     # yet; they resolve lazily and fail only if called. pip install never does this, so there an
