@@ -77,6 +77,8 @@ if(CPOSE_WITH_LAPACKE)
     target_compile_options(cpose_lapacke PRIVATE ${CPOSE_WARNINGS})
     target_include_directories(cpose_lapacke PUBLIC ${LAPACKE_INCLUDE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(cpose_lapacke PUBLIC cpose ${LAPACKE_LIB} ${OPENBLAS_LIB})
+    target_include_directories(cpose_lapacke PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+    install(TARGETS cpose_lapacke ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   endif()
 endif()
 

@@ -13,10 +13,8 @@
 
 #include "testutil.h"
 
-/* The optional LAPACKE backend (src/lapacke/, library cpose_lapacke) is compiled into this test
- * directly: the test links LAPACKE but not that library. */
+/* The optional LAPACKE backend (src/lapacke/, library cpose_lapacke) is linked into this test. */
 #include <cpose/linalg_lapacke.h>
-#include "lapacke/sym_eig_lapacke.c"
 
 #define EPS DBL_EPSILON
 
