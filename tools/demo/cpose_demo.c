@@ -177,31 +177,21 @@ static int run_relpose(const char *path, const char *label)
     }
     if (cpose_normalize_points(K1, p1, n, x1) < 0 || cpose_normalize_points(K2, p2, n, x2) < 0) goto done;
 
-    double E[9], t0 = now_us();
-    cpose_pose lin;
-    int st = cpose_essential_8pt(x1, x2, n, E);
-    if (st >= 0) st = cpose_relpose_from_essential(E, x1, x2, n, &lin);
+    cpose_relpose_result lin;
+    double t0 = now_us();
+    int st = cpose_relpose_lin(x1, x2, n, &lin); /* 8-point for N >= 8, 7-point for N = 7, + cheirality */
     double us = now_us() - t0;
-    double Elin[9], cost_lin = 0;
-    if (st >= 0) {
-        double S[9];
-        cpose_mat3_skew(lin.t, S);
-        cpose_mat3_mul(S, lin.R, Elin);
-        for (size_t i = 0; i < n; ++i) {
-            double Ex[3];
-            cpose_mat3_vec(Elin, x1 + 3 * i, Ex);
-            double r = cpose_vec3_dot(x2 + 3 * i, Ex);
-            cost_lin += r * r;
-        }
-    }
     char nbuf[80];
     snprintf(nbuf, sizeof nbuf, "%.40s", label);
-    print_relpose_row(nbuf, "LIN", st, lin.R, lin.t, gR, gt, cost_lin, n, us, "");
+    print_relpose_row(nbuf, "LIN", st, lin.R, lin.t, gR, gt, lin.cost, n, us, "");
     snprintf(nbuf, sizeof nbuf, "  N=%zu", n);
 
     cpose_relpose_result res;
     t0 = now_us();
-    int se = cpose_relpose_emmg(x1, x2, n, st >= 0 ? &lin : NULL, NULL, &res);
+    cpose_pose init;
+    memcpy(init.R, lin.R, sizeof init.R);
+    memcpy(init.t, lin.t, sizeof init.t);
+    int se = cpose_relpose_emmg(x1, x2, n, st >= 0 ? &init : NULL, NULL, &res);
     us = now_us() - t0;
     char extra[96];
     snprintf(extra, sizeof extra, "(%d it)", res.iterations);
