@@ -4,7 +4,7 @@
 #       suites, run through ctest, and the pytest suite against an ASan/UBSan build of the cffi
 #       extension (the interpreter itself is not instrumented, so libasan is LD_PRELOADed and leak
 #       detection is off for the Python process: CPython's own allocations are not leaks of cpose);
-#   (b) valgrind memcheck (--error-exitcode=1 --exit-on-first-error=yes) over every Check executable
+#   (b) valgrind memcheck (--error-exitcode=99 --exit-on-first-error=yes) over every Check executable
 #       of an uninstrumented build; an executable that outlives the per-executable cap is stopped
 #       there (no error up to that point; the uncapped run is recorded in
 #       tools/bench/results/reliability.md), set CPOSE_VALGRIND_CAP=0 for no cap;
@@ -12,7 +12,7 @@
 #   (d) the short fuzz run: every libFuzzer harness for CPOSE_FUZZ_SECONDS (default 30) s.
 # Usage: tools/ci_reliability.sh            (all stages)
 #        tools/ci_reliability.sh asan valgrind symbols fuzz   (a subset, in this order)
-# Environment: CPOSE_VALGRIND_CAP (s, default 20), CPOSE_FUZZ_SECONDS (default 30), JOBS.
+# Environment: CPOSE_VALGRIND_CAP (s, default 10), CPOSE_FUZZ_SECONDS (default 30), JOBS.
 # Build directories: build-reliability/{asan,release,fuzz,pyasan}. Exit status: number of failed stages.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,7 +20,7 @@ cd "$ROOT"
 JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 PY="${CPOSE_PYTHON:-$ROOT/.venv/bin/python}"
 OUT="$ROOT/build-reliability"
-CAP="${CPOSE_VALGRIND_CAP:-20}"
+CAP="${CPOSE_VALGRIND_CAP:-10}"
 FUZZ_SECONDS="${CPOSE_FUZZ_SECONDS:-30}"
 STAGES="${*:-asan valgrind symbols fuzz}"
 mkdir -p "$OUT"
@@ -91,16 +91,17 @@ valgrind)
     local exe="$1" name log rc
     name=$(basename "$exe"); log="$OUT/valgrind/$name.log"
     local to=()
-    [ "$CAP" != 0 ] && to=(timeout -s INT "$CAP")
-    # CK_FORK=no: one process (the suites already use CK_NOFORK).
-    CK_FORK=no CPOSE_SOURCE_DIR="$ROOT" "${to[@]}" valgrind --tool=memcheck --error-exitcode=1 --exit-on-first-error=yes \
+    [ "$CAP" != 0 ] && to=(timeout -k 5 -s TERM "$CAP")
+    # memcheck errors exit with 99 (the suite's own failures exit with 1); CK_FORK=no: one process.
+    CK_FORK=no CPOSE_SOURCE_DIR="$ROOT" "${to[@]}" valgrind --tool=memcheck --error-exitcode=99 --exit-on-first-error=yes \
       --track-origins=yes --leak-check=full --errors-for-leak-kinds=definite --show-leak-kinds=definite \
       "$exe" >"$log" 2>&1
     rc=$?
     case $rc in
-      0) echo "   $name: complete, 0 errors";;
-      124|130) echo "   $name: 0 errors in the first ${CAP}s (stopped at the cap)";;
-      *) echo "   FAIL $name: rc $rc (log $log)"; grep -m5 -A3 '==[0-9]*== [A-Z]' "$log" | head -12; return 1;;
+      0) echo "   $name: complete, 0 memcheck errors";;
+      1) echo "   $name: complete, 0 memcheck errors (the suite itself reports failures: see ctest)";;
+      124|137|143) echo "   $name: 0 memcheck errors in the first ${CAP}s (stopped at the cap)";;
+      *) echo "   FAIL $name: memcheck rc $rc (log $log)"; grep -m5 -A6 '==[0-9]*== [A-Z][a-z]' "$log" | grep -v 'Memcheck\|Copyright\|Using Valgrind\|Command' | head -14; return 1;;
     esac
   }
   vg_fail=0

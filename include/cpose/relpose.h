@@ -37,7 +37,9 @@ typedef struct {
     int status;            /* cpose_status of the estimate */
 } cpose_relpose_result;
 
-/* Pixels p (n x 2) to normalised homogeneous points x (n x 3) with the full K^-1 (skew honoured). */
+/* Pixels p (n x 2) to normalised homogeneous points x (n x 3) with the full K^-1 (skew honoured),
+ * third coordinate 1. SINGULAR for a K with reciprocal condition < 1e-10, DEGENERATE for a pixel
+ * whose ray is (nearly) parallel to the image plane (only possible for a non-triangular K). */
 int cpose_normalize_points(const double K[9], const double *p, size_t n, double *x);
 
 int cpose_essential_8pt(const double *x1, const double *x2, size_t n, double E[9]);        /* n >= 8 */
@@ -82,7 +84,7 @@ int cpose_relpose_7pt(const double *x1, const double *x2, int rule, cpose_relpos
  * Returns CPOSE_OK or a negative status (also in res->status). */
 int cpose_relpose_lin(const double *x1, const double *x2, size_t n, cpose_relpose_result *res);
 
-/* Algebraic error eta = sum_i (x2_i^T E x1_i)^2 (eq. 9). */
+/* Algebraic error eta = sum_i (x2_i^T E x1_i)^2 (eq. 9); NONFINITE also when the sum overflows. */
 int cpose_relpose_algebraic_error(const double *x1, const double *x2, size_t n, const double E[9],
                                   double *eta);
 

@@ -5,6 +5,16 @@
  *   3. their real intersections (polynomial eigenvalue problem, Sec. III, quadrics_pep14.c, or the
  *      octic of quadrics_octic.c);
  *   4. H for each root and the pose from H and the known plane (Theorem 1).
+ * Two routes share steps 1-2 (and the frames, polish and validation below):
+ *  - CPOSE_GP3P_PEP14, the paper's four steps: step 3 by the eigenproblem (quadrics_pep14.c), step 4
+ *    by Ma et al.'s decomposition (eqs. 6-13, cpose_homography_decompose) with the unique solution
+ *    selected by the known plane (cpose__gp3p_pose_ma), then a Gauss-Newton polish of every pose.
+ *  - Default (no method flag) = CPOSE_GP3P_OCTIC, the fast route (issue 9): step 3 by the octic
+ *    (quadrics_octic.c), step 4 directly on the known plane (cpose_homography_decompose_known_plane:
+ *    R e = H e for in-plane directions, Procrustes; no eigen-decomposition). 4-6x faster, the same
+ *    solution sets, the same failures (0 in 1e5); median rotation error 1.14e-15 against 9.1e-16 for
+ *    PEP14, a difference due to PEP14's polish of every pose (+44 % instructions if done here too;
+ *    tools/bench/results/gp3p.md).
  *
  * Hardening, each for a measured reason (tools/bench/results/gp3p.md):
  *  - Frames. The world frame is moved to the centroid of the points, scaled by their RMS spread s, and
@@ -36,8 +46,11 @@
  *    k10 = |F4 q|^2 - |q|^2 (i.e. q^T (F1^T F2 + F2^T F1) q), verified symbolically by the generator.
  *    Each quadric is divided by |q|^2 so the three have the same scale.
  *  - With m = x × d (Sec. I-C) the incidence of eq. 14 is d × p = -m (the paper writes +m).
- *  - Roots are Newton-polished on the quadrics, and every pose is validated in the end: a rotation to
- *    1e-9 and the three incidences to 1e-9 relative to the data scale; failures are dropped.
+ *  - Roots are Newton-polished on the quadrics; the pose gets Gauss-Newton steps on the incidences
+ *    (refine_pose): on the PEP14 path always, otherwise when its incidence residual is above 1e-13
+ *    (nearly collinear points) or a point is far from the camera frame origin (far points). Every
+ *    pose is validated in the end: a rotation to 1e-9 and the three incidences to 1e-9 relative to
+ *    the data scale; failures are dropped.
  * Central case (all m = 0, eqs. 31-32): F4 = 0, the quadrics lose their linear terms and the roots come
  * in pairs +-(a, b, c), i.e. H and -H, both valid for lines (the second puts the points behind the
  * centre); the same code handles it. Deterministic: no random pre-rotations.
@@ -50,6 +63,7 @@
 #include <cpose/homography.h>
 #include <cpose/linalg.h>
 
+#include "../linalg/linalg_internal.h" /* cpose__all_finite */
 #include "gp3p_internal.h"
 
 enum { GP3P_MAX_SOL = 8 };
@@ -61,28 +75,7 @@ enum { GP3P_MAX_SOL = 8 };
 #define GP3P_ROT_TOL 1e-9
 #define GP3P_INC_TOL 1e-9     /* incidence distance / (s + |p_c - o|) */
 #define GP3P_REFINE_ABOVE 1e-13 /* pose Gauss-Newton when the algebraic pose is worse than this */
-
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static void mat3_vec(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; ++i) y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
-}
-
-static int all_finite(const double *a, int n)
-{
-    for (int i = 0; i < n; ++i)
-        if (!isfinite(a[i])) return 0;
-    return 1;
-}
-
+#define GP3P_FAR 8.0 /* ... or when a point is farther than this (in units of s) from the camera frame origin */
 
 /* Step 0: validation and frames. */
 int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const double moms[9], cpose__gp3p_frame *f)
@@ -104,9 +97,9 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
     if (!(f->s > 0.0) || !isfinite(f->s)) return CPOSE_ERR_DEGENERATE; /* coincident points */
     /* work on edges scaled by 1/s against overflow/underflow */
     for (int k = 0; k < 3; ++k) { e1[k] /= f->s; e2[k] /= f->s; e3[k] /= f->s; }
-    cross3(e1, e2, nv);
-    double nn = sqrt(dot3(nv, nv));
-    double emax = fmax(dot3(e1, e1), fmax(dot3(e2, e2), dot3(e3, e3)));
+    cpose_vec3_cross(e1, e2, nv);
+    double nn = sqrt(cpose_vec3_dot(nv, nv));
+    double emax = fmax(cpose_vec3_dot(e1, e1), fmax(cpose_vec3_dot(e2, e2), cpose_vec3_dot(e3, e3)));
     if (!(nn > GP3P_COLLINEAR * emax)) return CPOSE_ERR_DEGENERATE; /* collinear or coincident */
     for (int k = 0; k < 3; ++k) f->n[k] = nv[k] / nn;
     for (int i = 0; i < 3; ++i)
@@ -116,12 +109,12 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
     int central = 1;
     for (int i = 0; i < 3; ++i) {
         const double *d = dirs + 3 * i, *m = moms + 3 * i;
-        double dn = sqrt(dot3(d, d));
+        double dn = sqrt(cpose_vec3_dot(d, d));
         if (!(dn > 0.0) || !isfinite(dn)) return CPOSE_ERR_DEGENERATE;
         double du[3] = { d[0] / dn, d[1] / dn, d[2] / dn };
         double mu[3] = { m[0] / dn, m[1] / dn, m[2] / dn };
-        double mn = sqrt(dot3(mu, mu));
-        double dm = dot3(du, mu);
+        double mn = sqrt(cpose_vec3_dot(mu, mu));
+        double dm = cpose_vec3_dot(du, mu);
         if (!(fabs(dm) <= GP3P_PLUCKER * fmax(mn, f->s))) return CPOSE_ERR_DEGENERATE;
         for (int k = 0; k < 3; ++k) {
             f->d[3 * i + k] = du[k];
@@ -132,10 +125,10 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
     /* all three directions parallel: translation along them is free */
     {
         double c12[3], c13[3], c23[3];
-        cross3(f->d, f->d + 3, c12);
-        cross3(f->d, f->d + 6, c13);
-        cross3(f->d + 3, f->d + 6, c23);
-        double mx = fmax(dot3(c12, c12), fmax(dot3(c13, c13), dot3(c23, c23)));
+        cpose_vec3_cross(f->d, f->d + 3, c12);
+        cpose_vec3_cross(f->d, f->d + 6, c13);
+        cpose_vec3_cross(f->d + 3, f->d + 6, c23);
+        double mx = fmax(cpose_vec3_dot(c12, c12), fmax(cpose_vec3_dot(c13, c13), cpose_vec3_dot(c23, c23)));
         if (!(mx > 1e-20)) return CPOSE_ERR_DEGENERATE;
     }
     /* camera origin: least-squares nearest point of the lines, sum (I - d d^T)(o - x0_i) = 0 with
@@ -146,14 +139,14 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
         for (int i = 0; i < 3; ++i) {
             const double *d = f->d + 3 * i;
             double x0[3];
-            cross3(d, f->m + 3 * i, x0);
+            cpose_vec3_cross(d, f->m + 3 * i, x0);
             for (int r = 0; r < 3; ++r) {
                 b[r] += x0[r];
                 for (int q = 0; q < 3; ++q) S[3 * r + q] -= d[r] * d[q];
             }
         }
         if (cpose_mat3_inv(S, Si) == CPOSE_OK) {
-            mat3_vec(Si, b, f->o);
+            cpose_mat3_vec(Si, b, f->o);
         } else {
             for (int r = 0; r < 3; ++r) f->o[r] = b[r] / 3.0;
         }
@@ -161,7 +154,7 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
     if (!central)
         for (int i = 0; i < 3; ++i) {
             double od[3];
-            cross3(f->o, f->d + 3 * i, od);
+            cpose_vec3_cross(f->o, f->d + 3 * i, od);
             for (int k = 0; k < 3; ++k) f->m[3 * i + k] = (f->m[3 * i + k] - od[k]) / f->s;
         }
     return CPOSE_OK;
@@ -190,8 +183,8 @@ int cpose__gp3p_nullspace_fast(const double p[9], const double d[9], const doubl
     for (int i = 0; i < 3; ++i) {
         const double *di = d + 3 * i;
         double xi[3];
-        cross3(w + 3 * i, di, xi);
-        double dd = dot3(di, di);
+        cpose_vec3_cross(w + 3 * i, di, xi);
+        double dd = cpose_vec3_dot(di, di);
         if (!(dd > 0.0)) return CPOSE_ERR_DEGENERATE;
         for (int r = 0; r < 3; ++r) X[3 * r + i] = xi[r] / dd;
     }
@@ -279,35 +272,41 @@ void cpose__gp3p_quadric_coeffs(const cpose__gp3p_frame *f, double F[4][9], doub
     for (int j = 0; j < 3; ++j) {
         double q[3], u[4][3];
         for (int r = 0; r < 3; ++r) q[r] = f->p[3 * pair[j][0] + r] - f->p[3 * pair[j][1] + r];
-        for (int l = 0; l < 4; ++l) mat3_vec(F[l], q, u[l]);
-        double qq = dot3(q, q);
-        k[j][0] = dot3(u[0], u[0]) / qq;
-        k[j][1] = dot3(u[1], u[1]) / qq;
-        k[j][2] = dot3(u[2], u[2]) / qq;
-        k[j][3] = 2.0 * dot3(u[0], u[1]) / qq;
-        k[j][4] = 2.0 * dot3(u[0], u[2]) / qq;
-        k[j][5] = 2.0 * dot3(u[1], u[2]) / qq;
-        k[j][6] = 2.0 * dot3(u[0], u[3]) / qq;
-        k[j][7] = 2.0 * dot3(u[1], u[3]) / qq;
-        k[j][8] = 2.0 * dot3(u[2], u[3]) / qq;
-        k[j][9] = dot3(u[3], u[3]) / qq - 1.0;
+        for (int l = 0; l < 4; ++l) cpose_mat3_vec(F[l], q, u[l]);
+        /* Gram matrix of u_l = F_l q, divided by |q|^2 */
+        double G[4][4], qq = cpose_vec3_dot(q, q);
+        for (int l = 0; l < 4; ++l)
+            for (int m = l; m < 4; ++m) G[l][m] = (u[l][0] * u[m][0] + u[l][1] * u[m][1] + u[l][2] * u[m][2]) / qq;
+        k[j][0] = G[0][0];
+        k[j][1] = G[1][1];
+        k[j][2] = G[2][2];
+        k[j][3] = 2.0 * G[0][1];
+        k[j][4] = 2.0 * G[0][2];
+        k[j][5] = 2.0 * G[1][2];
+        k[j][6] = 2.0 * G[0][3];
+        k[j][7] = 2.0 * G[1][3];
+        k[j][8] = 2.0 * G[2][3];
+        k[j][9] = G[3][3] - 1.0;
     }
 }
 
 /* Incidence distance of the three points to their lines, relative to s + |p_c - o| (normalised
  * units: 1 + |p_c'|); returns the worst. */
-static double incidence_residual(const cpose__gp3p_frame *f, const double R[9], const double t[3])
+static double incidence_residual(const cpose__gp3p_frame *f, const double R[9], const double t[3], double *depth)
 {
-    double worst = 0.0;
+    double worst = 0.0, dmax = 0.0;
     for (int i = 0; i < 3; ++i) {
         double pc[3], r[3];
-        mat3_vec(R, f->p + 3 * i, pc);
+        cpose_mat3_vec(R, f->p + 3 * i, pc);
         for (int k = 0; k < 3; ++k) pc[k] += t[k];
-        cross3(f->d + 3 * i, pc, r);
+        cpose_vec3_cross(f->d + 3 * i, pc, r);
         for (int k = 0; k < 3; ++k) r[k] += f->m[3 * i + k];
-        double e = sqrt(dot3(r, r)) / (1.0 + sqrt(dot3(pc, pc)));
+        double dp = sqrt(cpose_vec3_dot(pc, pc));
+        double e = sqrt(cpose_vec3_dot(r, r)) / (1.0 + dp);
         if (!(e <= worst)) worst = e;
+        if (dp > dmax) dmax = dp;
     }
+    if (depth) *depth = dmax;
     return worst;
 }
 
@@ -341,22 +340,32 @@ static int chol6(double A[36], double b[6])
 
 /* Gauss-Newton on the pose itself: the nine incidence residuals r_i = d_i × (R p_i + t) + m_i
  * (normalised frames) in (omega, delta), R <- exp([omega]x) R, t <- t + delta. The minimal problem has
- * an exact zero-residual solution, so this converges quadratically from the homography's pose. Run
- * only when the algebraic pose is not already at rounding level: ill-conditioned instances (nearly
- * collinear points, points far away relative to their spread) lose digits in the quadrics and in H,
- * not in the incidences, and this recovers them (e.g. nearly collinear points, 1e-5 of the spread off
- * the line: 82 % of the trials lost to the validation before, none after). Steps that do not reduce
- * the residual are rejected. Returns the final relative incidence residual. */
+ * an exact zero-residual solution, so this converges quadratically from the homography's pose: one
+ * step, and more (at most 4) while the residual is above 1e-13 and decreasing; steps that do not
+ * reduce the residual are rejected. Returns the final relative incidence residual. When it runs
+ * (each for a measured reason, tools/bench/results/gp3p.md):
+ *  - PEP14 path: on every pose. Ma et al.'s decomposition (step 4) alone is measurably less accurate
+ *    than the direct known-plane pose (1e5 trials: median rotation error 1.83e-15 vs 1.13e-15, worst
+ *    incidence 8e-12 vs 5e-14); with the polish it is better than both (9.1e-16, worst 7e-16).
+ *  - Default/OCTIC path: when the algebraic pose's residual is above 1e-13 (ill-conditioned
+ *    instances lose digits in the quadrics and in H, not in the incidences: nearly collinear points,
+ *    1e-5 of the spread off the line, lost 82 % of the trials to the validation before, none after),
+ *    or when a point is farther than 8 s from the camera frame origin (far points: the incidence
+ *    residual, relative to the depth, hides the rotation error; rig of size 50, points at depth 5000
+ *    / 50 000, spread 500: median rotation error 3.0e-14 -> 1.7e-15 / 2.8e-12 -> 1.7e-14). Neither
+ *    triggers on the paper's protocol except for ~1 % of the poses (zero cost measured for the far
+ *    rule); polishing every pose there would cost +42 % instructions for a median of 9.2e-16 instead
+ *    of 1.13e-15. */
 static double refine_pose(const cpose__gp3p_frame *f, double R[9], double t[3], double res)
 {
-    for (int it = 0; it < 4 && res > 8.0 * DBL_EPSILON; ++it) {
+    for (int it = 0; it < 4 && res > 0.0 && (it == 0 || res > GP3P_REFINE_ABOVE); ++it) {
         double JtJ[36] = { 0 }, Jtr[6] = { 0 };
         for (int i = 0; i < 3; ++i) {
             const double *d = f->d + 3 * i;
             double q[3], pc[3], r[3];
-            mat3_vec(R, f->p + 3 * i, q); /* R p_i */
+            cpose_mat3_vec(R, f->p + 3 * i, q); /* R p_i */
             for (int k = 0; k < 3; ++k) pc[k] = q[k] + t[k];
-            cross3(d, pc, r);
+            cpose_vec3_cross(d, pc, r);
             for (int k = 0; k < 3; ++k) r[k] += f->m[3 * i + k];
             /* J = [ D [q]x^T ... ] : d(r)/d(omega) = D (omega × q)' = -D [q]x, d(r)/d(delta) = D */
             double D[9], Qx[9], J[3][6];
@@ -379,7 +388,7 @@ static double refine_pose(const cpose__gp3p_frame *f, double R[9], double t[3], 
         if (!chol6(JtJ, step)) break;
         /* R' = exp([omega]x) R (Rodrigues), t' = t + delta */
         double w[3] = { step[0], step[1], step[2] };
-        double th = sqrt(dot3(w, w)), W[9], E[9], Rn[9], tn[3];
+        double th = sqrt(cpose_vec3_dot(w, w)), W[9], E[9], Rn[9], tn[3];
         cpose_mat3_skew(w, W);
         double sa = th > 1e-8 ? sin(th) / th : 1.0 - th * th / 6.0;
         double cb = th > 1e-8 ? (1.0 - cos(th)) / (th * th) : 0.5 - th * th / 24.0;
@@ -388,7 +397,7 @@ static double refine_pose(const cpose__gp3p_frame *f, double R[9], double t[3], 
         for (int e = 0; e < 9; ++e) E[e] = (e % 4 == 0 ? 1.0 : 0.0) + sa * W[e] + cb * W2[e];
         cpose_mat3_mul(E, R, Rn);
         for (int k = 0; k < 3; ++k) tn[k] = t[k] + step[3 + k];
-        double rn = incidence_residual(f, Rn, tn);
+        double rn = incidence_residual(f, Rn, tn, NULL);
         if (!(rn < res)) break;
         for (int e = 0; e < 9; ++e) R[e] = Rn[e];
         for (int k = 0; k < 3; ++k) t[k] = tn[k];
@@ -397,11 +406,49 @@ static double refine_pose(const cpose__gp3p_frame *f, double R[9], double t[3], 
     return res;
 }
 
+/* Paper step 4: Ma et al.'s decomposition (eqs. 6-13: H^T H = V Sigma^2 V^T by the closed-form 3x3
+ * eigensolver, H / sigma2 by Proposition 1, u1, u2 of eqs. 8-9, R = W U^T of eqs. 10-13, t/d and N of
+ * eq. 6) gives four solutions (R_j, t_j/d, N_j), two pairs (R, t/d, N) and (R, -t/d, -N). In the
+ * normalised frames the plane of the points is n^T p' = 1 (n unit), i.e. the paper's (pi_bar, pi_0) =
+ * (n, 1): N = pi_bar / |pi_bar| = n and d = pi_0 / |pi_bar| = 1, and H = R + t n^T exactly (H p_i =
+ * R p_i + t on three independent points). Theorem 1: the known plane leaves one solution, the one whose
+ * normal is n (sign included), and t = (t/d) d. Where the two physical solutions meet (t along n,
+ * sigma1 = 1 or sigma3 = 1) both normals equal n and the choice does not matter. When H is a rotation to
+ * rounding (sigma1 = sigma3, t = 0: the normal is undefined, 1 solution), eq. 6 with the known normal
+ * gives what is left of t: t = (H - R) n. */
+int cpose__gp3p_pose_ma(const double H[9], const double n[3], cpose_pose *P)
+{
+    if (!H || !n || !P) return CPOSE_ERR_INVALID_ARG;
+    cpose_homography_motion sol[4];
+    int ns = cpose_homography_decompose(H, NULL, NULL, 0, sol);
+    if (ns < 0) return ns;
+    int best = 0;
+    if (ns == 1) {
+        double Hn[3], Rn[3];
+        cpose_mat3_vec(H, n, Hn);
+        cpose_mat3_vec(sol[0].R, n, Rn);
+        for (int k = 0; k < 3; ++k) P->t[k] = Hn[k] - Rn[k];
+    } else {
+        double cbest = -2.0;
+        for (int j = 0; j < ns; ++j) {
+            double c = cpose_vec3_dot(sol[j].normal, n);
+            if (c > cbest) {
+                cbest = c;
+                best = j;
+            }
+        }
+        for (int k = 0; k < 3; ++k) P->t[k] = sol[best].t_over_d[k]; /* d = 1 */
+    }
+    for (int e = 0; e < 9; ++e) P->R[e] = sol[best].R[e];
+    return 1;
+}
+
 typedef int (*gp3p_root_finder)(const double k[3][10], double sol[][3], int max_sol);
 
 /* The whole solver; origins (may be NULL) only for the FRONT_ONLY test in the caller's frame. */
 static int gp3p_solve(const double pw[9], const double dirs[9], const double moms[9], const double *origins,
-                      int front_only, int use_svd, gp3p_root_finder finder, cpose_pose poses[8])
+                      int front_only, int use_svd, gp3p_root_finder finder, int pose_ma, int polish,
+                      cpose_pose poses[8])
 {
     cpose__gp3p_frame f;
     int st = cpose__gp3p_frame_setup(pw, dirs, moms, &f);
@@ -426,32 +473,38 @@ static int gp3p_solve(const double pw[9], const double dirs[9], const double mom
         double H[9];
         for (int e = 0; e < 9; ++e) H[e] = x[0] * F[0][e] + x[1] * F[1][e] + x[2] * F[2][e] + F[3][e];
         cpose_pose P;
-        if (cpose_homography_decompose_known_plane(H, plane, &P) != 1) continue;
+        if (pose_ma) {
+            if (cpose__gp3p_pose_ma(H, f.n, &P) != 1) continue;
+        } else {
+            if (cpose_homography_decompose_known_plane(H, plane, &P) != 1) continue;
+        }
         if (!cpose_mat3_is_rotation(P.R, GP3P_ROT_TOL)) continue;
-        double res = incidence_residual(&f, P.R, P.t);
-        if (!(res <= GP3P_REFINE_ABOVE)) res = refine_pose(&f, P.R, P.t, res);
+        double depth;
+        double res = incidence_residual(&f, P.R, P.t, &depth);
+        if (polish == 2 || (polish == 1 && (!(res <= GP3P_REFINE_ABOVE) || depth > GP3P_FAR)))
+            res = refine_pose(&f, P.R, P.t, res);
         if (!(res <= GP3P_INC_TOL)) continue;
         /* back to the caller's frames: (p_c - o) / s = R ((p - c) / s + n) + t' */
         cpose_pose out;
         double Rc[3], Rn[3];
-        mat3_vec(P.R, f.c, Rc);
-        mat3_vec(P.R, f.n, Rn);
+        cpose_mat3_vec(P.R, f.c, Rc);
+        cpose_mat3_vec(P.R, f.n, Rn);
         for (int e = 0; e < 9; ++e) out.R[e] = P.R[e];
         for (int kk = 0; kk < 3; ++kk) out.t[kk] = f.o[kk] - Rc[kk] + f.s * (P.t[kk] + Rn[kk]);
-        if (!all_finite(out.t, 3)) continue;
+        if (!cpose__all_finite(out.t, 3)) continue;
         if (front_only) {
             int ok = 1;
             for (int i = 0; i < 3 && ok; ++i) {
                 double pc[3];
-                mat3_vec(out.R, pw + 3 * i, pc);
+                cpose_mat3_vec(out.R, pw + 3 * i, pc);
                 for (int kk = 0; kk < 3; ++kk) pc[kk] += out.t[kk] - origins[3 * i + kk];
-                if (!(dot3(dirs + 3 * i, pc) > 0.0)) ok = 0;
+                if (!(cpose_vec3_dot(dirs + 3 * i, pc) > 0.0)) ok = 0;
             }
             if (!ok) continue;
         }
         /* two roots giving the same pose (a near-double root split by rounding): keep one */
         int dup = 0;
-        double tn = sqrt(dot3(out.t, out.t));
+        double tn = sqrt(cpose_vec3_dot(out.t, out.t));
         for (int q = 0; q < count && !dup; ++q) {
             double dr = 0.0, dt = 0.0;
             for (int e = 0; e < 9; ++e) dr = fmax(dr, fabs(poses[q].R[e] - out.R[e]));
@@ -467,7 +520,7 @@ static int gp3p_solve(const double pw[9], const double dirs[9], const double mom
 static int check_args(const double *a, const double *b, const double *c, const void *out)
 {
     if (!a || !b || !c || !out) return CPOSE_ERR_INVALID_ARG;
-    if (!all_finite(a, 9) || !all_finite(b, 9) || !all_finite(c, 9)) return CPOSE_ERR_NONFINITE;
+    if (!cpose__all_finite(a, 9) || !cpose__all_finite(b, 9) || !cpose__all_finite(c, 9)) return CPOSE_ERR_NONFINITE;
     return CPOSE_OK;
 }
 
@@ -475,20 +528,29 @@ int cpose__gp3p_ex(const double points_world[9], const double line_dirs[9], cons
                    const double *origins, unsigned opts, cpose_pose poses[8])
 {
     const unsigned known = CPOSE_FRONT_ONLY | CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC | CPOSE__GP3P_SVD_NULLSPACE |
-                           CPOSE__GP3P_PEP14_FULL;
+                           CPOSE__GP3P_PEP14_FULL | CPOSE__GP3P_POSE_DIRECT | CPOSE__GP3P_POSE_MA |
+                           CPOSE__GP3P_NO_POLISH | CPOSE__GP3P_ALWAYS_POLISH;
     if (opts & ~known) return CPOSE_ERR_INVALID_ARG;
     if ((opts & CPOSE_GP3P_PEP14) && (opts & CPOSE_GP3P_OCTIC)) return CPOSE_ERR_INVALID_ARG;
+    if ((opts & CPOSE__GP3P_PEP14_FULL) && (opts & CPOSE_GP3P_OCTIC)) return CPOSE_ERR_INVALID_ARG;
+    if ((opts & CPOSE__GP3P_POSE_DIRECT) && (opts & CPOSE__GP3P_POSE_MA)) return CPOSE_ERR_INVALID_ARG;
+    if ((opts & CPOSE__GP3P_NO_POLISH) && (opts & CPOSE__GP3P_ALWAYS_POLISH)) return CPOSE_ERR_INVALID_ARG;
     if ((opts & CPOSE_FRONT_ONLY) && !origins) return CPOSE_ERR_INVALID_ARG;
     int st = check_args(points_world, line_dirs, line_moments, poses);
     if (st != CPOSE_OK) return st;
-    if (origins && !all_finite(origins, 9)) return CPOSE_ERR_NONFINITE;
-    /* default root finder: the paper's eigenproblem */
-    if ((opts & CPOSE_GP3P_OCTIC) && (opts & CPOSE__GP3P_PEP14_FULL)) return CPOSE_ERR_INVALID_ARG;
-    gp3p_root_finder finder = (opts & CPOSE_GP3P_OCTIC) ? cpose__quadrics_octic
+    if (origins && !cpose__all_finite(origins, 9)) return CPOSE_ERR_NONFINITE;
+    /* Default (no method flag): the octic root finder and the direct known-plane pose, the faster route
+     * at the same accuracy (issue 9, tools/bench/results/gp3p.md). CPOSE_GP3P_PEP14 (or the literal
+     * 14x14 variant): the paper's four steps, the eigenproblem and Ma et al.'s decomposition. */
+    int pep14 = (opts & (CPOSE_GP3P_PEP14 | CPOSE__GP3P_PEP14_FULL)) != 0;
+    gp3p_root_finder finder = !pep14 ? cpose__quadrics_octic
                               : (opts & CPOSE__GP3P_PEP14_FULL) ? cpose__quadrics_pep14_full
                                                                  : cpose__quadrics_pep14;
+    int pose_ma = (opts & CPOSE__GP3P_POSE_MA) ? 1 : (opts & CPOSE__GP3P_POSE_DIRECT) ? 0 : pep14;
+    /* polish: 0 none, 1 when the incidence residual is above 1e-13, 2 always (PEP14 default) */
+    int polish = (opts & CPOSE__GP3P_NO_POLISH) ? 0 : (opts & CPOSE__GP3P_ALWAYS_POLISH) ? 2 : pep14 ? 2 : 1;
     return gp3p_solve(points_world, line_dirs, line_moments, origins, (opts & CPOSE_FRONT_ONLY) != 0,
-                      (opts & CPOSE__GP3P_SVD_NULLSPACE) != 0, finder, poses);
+                      (opts & CPOSE__GP3P_SVD_NULLSPACE) != 0, finder, pose_ma, polish, poses);
 }
 
 int cpose_gp3p(const double points_world[9], const double line_dirs[9], const double line_moments[9],
@@ -500,13 +562,15 @@ int cpose_gp3p(const double points_world[9], const double line_dirs[9], const do
 int cpose_gp3p_rays(const double points_world[9], const double ray_origins[9], const double ray_dirs[9],
                     unsigned flags, cpose_pose poses[8])
 {
-    const unsigned known = CPOSE_FRONT_ONLY | CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC;
+    const unsigned known = CPOSE_FRONT_ONLY | CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC | CPOSE_GP3P_POLISH;
     if (flags & ~known) return CPOSE_ERR_INVALID_ARG;
+    /* the public polish flag is the internal "polish every pose" option */
+    if (flags & CPOSE_GP3P_POLISH) flags = (flags & ~(unsigned)CPOSE_GP3P_POLISH) | CPOSE__GP3P_ALWAYS_POLISH;
     int st = check_args(points_world, ray_origins, ray_dirs, poses);
     if (st != CPOSE_OK) return st;
     double m[9];
-    for (int i = 0; i < 3; ++i) cross3(ray_origins + 3 * i, ray_dirs + 3 * i, m + 3 * i); /* m = o × d */
-    if (!all_finite(m, 9)) return CPOSE_ERR_NONFINITE;
+    for (int i = 0; i < 3; ++i) cpose_vec3_cross(ray_origins + 3 * i, ray_dirs + 3 * i, m + 3 * i); /* m = o × d */
+    if (!cpose__all_finite(m, 9)) return CPOSE_ERR_NONFINITE;
     return cpose__gp3p_ex(points_world, ray_dirs, m, ray_origins, flags, poses);
 }
 

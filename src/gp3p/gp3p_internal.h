@@ -81,6 +81,17 @@ void cpose__gp3p_quadric_coeffs(const cpose__gp3p_frame *f, double F[4][9], doub
 /* Option bits beyond the public flags: null space from the SVD of N instead of the closed form;
  * root finding by the literal 14x14 eigenproblem. */
 enum { CPOSE__GP3P_SVD_NULLSPACE = 256u, CPOSE__GP3P_PEP14_FULL = 512u };
+/* Step 4 variants (measurement and tests): the pose from H by the direct known-plane route
+ * (cpose_homography_decompose_known_plane, default of the OCTIC path) or by the paper's
+ * decomposition (eqs. 6-13 + Theorem 1, default of the PEP14 path), whatever the root finder; the
+ * final pose Gauss-Newton polish (refine_pose in gp3p.c) never, or on every pose (default: every pose
+ * on the PEP14 path, only poses with an incidence residual above 1e-13 otherwise). */
+enum { CPOSE__GP3P_POSE_DIRECT = 1024u, CPOSE__GP3P_POSE_MA = 2048u, CPOSE__GP3P_NO_POLISH = 4096u,
+       CPOSE__GP3P_ALWAYS_POLISH = 8192u };
+/* Paper step 4 (gp3p.c): the pose (R, t) with H = R + t n^T from the four solutions of Ma et al.'s
+ * decomposition (cpose_homography_decompose, eqs. 6-13), the one selected by the known plane
+ * n^T p = 1 (Theorem 1; n unit). Returns 1, or a negative status. */
+int cpose__gp3p_pose_ma(const double H[9], const double n[3], cpose_pose *P);
 /* cpose_gp3p with options (public flags + the bit above); origins needed only with CPOSE_FRONT_ONLY. */
 int cpose__gp3p_ex(const double points_world[9], const double line_dirs[9], const double line_moments[9],
                    const double *origins, unsigned opts, cpose_pose poses[8]);

@@ -16,22 +16,45 @@
  * (restricted 2x2 form in a basis that contains the singular point), the scale comes from the
  * distances, and Gauss-Newton on the three equations refines the depths to machine precision.
  * The pose follows from two orthonormal frames built on the world and camera triangles
- * (R = B_c B_w^T is a rotation to rounding by construction), t from the centroids.
+ * (R = B_c B_w^T is a rotation to rounding by construction; the plane normals from the two edges
+ * other than the longest), t = P_k - R X_k at the point of smallest |X_k| (a centroid would carry
+ * the rounding of a far point to the near ones).
  * Numerics: everything that carries 1 - c_ij uses d_ij = |f_i - f_j|^2 / 2 (exact for unit
  * vectors), so narrow fields of view (c -> 1) lose nothing to cancellation; the cubic's
  * coefficients are closed forms (sympy-factored) in s, 1 - c^2 = d (2 - d) and
  * 1 - c12 c13 c23; world edges are scaled by their largest component (any finite scene).
  * Sensitivity: with nearly collinear world points (triangle height h << size L) every distance
  * formulation, this one included, loses eps (L / h)^2 in the rotation about the near-line.
- * Deterministic, no heap, no state. Every returned pose has all depths > 0 and reproduces the three
- * distances to 1e-10 relative (the check before it is written out).
+ * One point far from the other two (issue 7: fuzz inputs with a point 1e16 and 2e80 away returned
+ * poses off their bearings by 1e-2 and 0.98 rad): the correspondences are relabelled so the far
+ * point is point 3 (the pencil above is nearly singular when s23 is the short edge); the
+ * refinement replaces equation 13 by 13 - 23, whose O(l_3^2) terms cancel analytically
+ * (s13 - s23 = -e12 . (e13 + e23) from the world edges), since in doubles the long residuals carry
+ * O(eps l_3^2) rounding that swamps the near depths (O(eps l_3 / l_1) relative); and beyond a
+ * distance ratio of 1e4 the conic route is replaced by the limit of that difference equation,
+ * (P_1 - P_2) . f_3 = (X_1 - X_2) . u (u the world direction to the far point), with the 12
+ * distance (a quadratic, at most 2 solutions in front, all of them near this limit), refined by
+ * Gauss-Newton. 3000 scenes with a point at 1e3..1e18: all ground truths found (test_far_vertex).
+ * Deterministic, no heap, no state, one level of recursion (the relabelling). Every returned pose
+ * has all depths > 0, reproduces the three distances to 1e-10 relative, and passes a final
+ * validation (|R^T R - I| <= 1e-9, every point on its bearing and in front, see below); candidates
+ * that fail are dropped, so the count can be 0 with no error status.
  */
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
 #include <cpose/gp3p.h>
+
+/* A vertex far from the other two (shortest edge q much shorter than the others): edges a < b join
+ * it (v) to the near vertices i (edge a) and j (edge b); ds = s_a - s_b computed from the world
+ * edges, scale a bound on |ds| (|e_q| (|e_a| + |e_b|)). */
+typedef struct {
+    int v, i, j, a, b;
+    double ds, scale;
+} far_vertex;
 
 /* Gauss-Newton on the three distance equations, written as
  *   (l_i - l_j)^2 + 2 d_ij l_i l_j = s_ij,   d_ij = 1 - c_ij = |f_i - f_j|^2 / 2,
@@ -69,6 +92,75 @@ static int refine_depths(double l[3], const double d[3], const double s[3])
     return fabs(r0) <= 1e-10 * s[0] && fabs(r1) <= 1e-10 * s[1] && fabs(r2) <= 1e-10 * s[2];
 }
 
+/* The same with a far vertex (fv): equation a replaced by the difference of the two long ones. */
+static int refine_depths_far(double l[3], const double d[3], const double s[3], const far_vertex *fv)
+{
+    /* d = (d12, d13, d23), s = (s12, s13, s23) */
+    double r0, r1, r2, q0 = 0.0, q1 = 0.0, tol[3] = {s[0], s[1], s[2]};
+    if (fv)
+        tol[fv->a] = fv->scale;
+    for (int it = 0;; ++it) {
+        const double u01 = l[0] - l[1], u02 = l[0] - l[2], u12 = l[1] - l[2];
+        r0 = u01 * u01 + 2.0 * d[0] * l[0] * l[1] - s[0];
+        r1 = u02 * u02 + 2.0 * d[1] * l[0] * l[2] - s[1];
+        r2 = u12 * u12 + 2.0 * d[2] * l[1] * l[2] - s[2];
+        double rd = 0.0;
+        if (fv) {
+            /* far vertex v (edges a, b to the near vertices i, j): r_a - r_b without the cancellation
+             * of the O(l_v^2) terms, (l_i - l_j)(l_i + l_j - 2 l_v) + 2 l_v (d_a l_i - d_b l_j) - (s_a - s_b)
+             * with s_a - s_b from the world edges. Equation a is replaced by it (row a of J by row a -
+             * row b, formed analytically), so the rounding of the long residuals only moves l_v (else
+             * it is O(eps l_v / l_i) relative on the near depths). */
+            const double li = l[fv->i], lj = l[fv->j], lv = l[fv->v];
+            rd = (li - lj) * (li + lj - 2.0 * lv) + 2.0 * lv * (d[fv->a] * li - d[fv->b] * lj) - fv->ds;
+        }
+        /* the test residuals: rd in place of r_a (rd has its own scale, tol[a]) */
+        q0 = fv && fv->a == 0 ? rd : r0, q1 = fv && fv->a == 1 ? rd : r1;
+        /* until the residual is at rounding (normally after one step from the algebraic depths) */
+        if (fabs(q0) <= 4e-16 * tol[0] && fabs(q1) <= 4e-16 * tol[1] && fabs(r2) <= 4e-16 * tol[2])
+            return 2;
+        if (it == (fv ? 40 : 5)) /* far point: the algebraic depths of the near points are rough */
+            break;
+        /* J / 2 = [[a, b, 0], [cc, 0, e], [0, f, g]], l_i - c l_j = (l_i - l_j) + d l_j */
+        const double a = u01 + d[0] * l[1], b = -u01 + d[0] * l[0];
+        const double cc = u02 + d[1] * l[2], e = -u02 + d[1] * l[0];
+        const double f = u12 + d[2] * l[2], g = -u12 + d[2] * l[1];
+        if (fv) {
+            /* general 3x3 solve with row a = d(rd)/dl / 2, right-hand side rd in place of r_a */
+            double M[3][3] = {{a, b, 0.0}, {cc, 0.0, e}, {0.0, f, g}}, rr[3] = {r0, r1, r2};
+            const double li = l[fv->i], lj = l[fv->j], lv = l[fv->v];
+            M[fv->a][fv->i] = li - lv + d[fv->a] * lv;
+            M[fv->a][fv->j] = -(lj - lv + d[fv->b] * lv);
+            M[fv->a][fv->v] = -(li - lj) + d[fv->a] * li - d[fv->b] * lj;
+            rr[fv->a] = rd;
+            const double m0 = M[1][1] * M[2][2] - M[1][2] * M[2][1], m1 = M[1][2] * M[2][0] - M[1][0] * M[2][2],
+                         m2 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+            const double dm = M[0][0] * m0 + M[0][1] * m1 + M[0][2] * m2;
+            if (!(fabs(dm) > 0.0))
+                break;
+            const double km = 0.5 / dm;
+            const double x0 = (m0 * rr[0] + (M[0][2] * M[2][1] - M[0][1] * M[2][2]) * rr[1] +
+                               (M[0][1] * M[1][2] - M[0][2] * M[1][1]) * rr[2]) * km;
+            const double x1 = (m1 * rr[0] + (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * rr[1] +
+                               (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * rr[2]) * km;
+            const double x2 = (m2 * rr[0] + (M[0][1] * M[2][0] - M[0][0] * M[2][1]) * rr[1] +
+                               (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * rr[2]) * km;
+            l[0] -= x0, l[1] -= x1, l[2] -= x2;
+            continue;
+        }
+        const double det = -(a * e * f + b * cc * g);
+        if (!(fabs(det) > 0.0))
+            break;
+        const double k = 0.5 / det;
+        /* J^-1 r by cofactors */
+        const double d0 = (-e * f * r0 - b * g * r1 + b * e * r2) * k;
+        const double d1 = (-cc * g * r0 + a * g * r1 - a * e * r2) * k;
+        const double d2 = (cc * f * r0 - a * f * r1 - b * cc * r2) * k;
+        l[0] -= d0, l[1] -= d1, l[2] -= d2;
+    }
+    return fabs(q0) <= 1e-10 * tol[0] && fabs(q1) <= 1e-10 * tol[1] && fabs(r2) <= 1e-10 * tol[2];
+}
+
 #define MAXD(x, y) ((x) > (y) ? (x) : (y))
 
 static int all_finite(const double *v, int n)
@@ -94,6 +186,24 @@ static double fast_cbrt(double v)
     for (int i = 0; i < 3; ++i) /* 5 % -> 3e-3 -> 6e-6 -> 4e-11; the caller's Newton step finishes */
         y = y - (y * y * y - a) / (3.0 * y * y);
     return copysign(y, v);
+}
+
+/* The form of the symmetric E (11 12 13 22 23 33) on the plane spanned by g1 = e_pi + a1 e_mm,
+ * g2 = e_pj + a2 e_mm: qa x^2 + 2 qb x y + qc y^2. */
+static inline void restrict_form(const double E[6], int pi, int pj, int mm, double a1, double a2, double *qa, double *qb,
+                          double *qc)
+{
+    static const int sidx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    const double Epp = E[sidx[pi][pi]], Epq = E[sidx[pi][pj]], Eqq = E[sidx[pj][pj]];
+    const double Epm = E[sidx[pi][mm]], Eqm = E[sidx[pj][mm]], Emm = E[sidx[mm][mm]];
+    *qa = Epp + a1 * (2.0 * Epm + a1 * Emm);
+    *qb = Epq + a1 * Eqm + a2 * Epm + a1 * a2 * Emm;
+    *qc = Eqq + a2 * (2.0 * Eqm + a2 * Emm);
+}
+
+static inline double frob2(const double T[6])
+{
+    return T[0] * T[0] + T[3] * T[3] + T[5] * T[5] + 2.0 * (T[1] * T[1] + T[2] * T[2] + T[4] * T[4]);
 }
 
 /* Real roots of x^3 + a x^2 + b x + c (1 or 3), each polished by Newton. */
@@ -137,10 +247,8 @@ static int cubic_roots(double a, double b, double c, double x[3])
     return n;
 }
 
-int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose poses[4])
+static int p3p_core(const double points_world[9], const double bearings[9], cpose_pose poses[4], int relabel)
 {
-    if (!points_world || !bearings || !poses)
-        return CPOSE_ERR_INVALID_ARG;
     const double *X = points_world;
 
     /* unit bearings; zero bearings are degenerate */
@@ -194,28 +302,145 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
         const double isc = 1.0 / sc;
         for (int k = 0; k < 3; ++k) {
             e12[k] *= isc, e13[k] *= isc;
-            e23[k] = e13[k] - e12[k];
+            e23[k] = e13[k] - e12[k]; /* exact when points 2 and 3 are near (Sterbenz) */
         }
     }
     s[0] = e12[0] * e12[0] + e12[1] * e12[1] + e12[2] * e12[2];
     s[1] = e13[0] * e13[0] + e13[1] * e13[1] + e13[2] * e13[2];
     s[2] = e23[0] * e23[0] + e23[1] * e23[1] + e23[2] * e23[2];
-    const double nw[3] = {e12[1] * e13[2] - e12[2] * e13[1], e12[2] * e13[0] - e12[0] * e13[2],
-                          e12[0] * e13[1] - e12[1] * e13[0]};
+
+    /* the longest (lg) and shortest (sh) edges (index order 12, 13, 23) */
+    const int lg = s[0] >= s[1] ? (s[0] >= s[2] ? 0 : 2) : (s[1] >= s[2] ? 1 : 2);
+    const int sh = s[0] < s[1] ? (s[0] < s[2] ? 0 : 2) : (s[1] < s[2] ? 1 : 2);
+    if (relabel && sh != 0 && s[sh] < 1e-4 * s[lg]) {
+        /* One point far from the other two (edge sh much shorter than the longest). The pencil
+         * D1 = s23 M12 - s12 M23, D2 = s23 M13 - s13 M23 is nearly singular (D1 ~ D2 ~ M23) when s23
+         * is the short edge, and the far point is handled as point 3 below (the depth refinement's
+         * difference equation, the far-point start): the correspondences are relabelled so that the
+         * short edge is 12 (edge 13: order (0, 2, 1); edge 23: (1, 2, 0), which also avoids e23 =
+         * e13 - e12 carrying the rounding of two long edges). The solution set does not depend on
+         * the order. */
+        static const int perm[3][3] = {{0, 1, 2}, {0, 2, 1}, {1, 2, 0}};
+        double Xp[9], Bp[9];
+        for (int i = 0; i < 3; ++i)
+            for (int k = 0; k < 3; ++k)
+                Xp[3 * i + k] = X[3 * perm[sh][i] + k], Bp[3 * i + k] = bearings[3 * perm[sh][i] + k];
+        return p3p_core(Xp, Bp, poses, 0);
+    }
+    /* plane normal e12 x e13 = e12 x e23 = e13 x e23, from the two edges other than the longest: with
+     * a far vertex the two long edges are nearly parallel and their cross product would cancel */
+    const double *ea = lg == 0 ? e13 : e12, *eb = lg == 2 ? e13 : e23;
+    const double nw[3] = {ea[1] * eb[2] - ea[2] * eb[1], ea[2] * eb[0] - ea[0] * eb[2], ea[0] * eb[1] - ea[1] * eb[0]};
     const double area2 = nw[0] * nw[0] + nw[1] * nw[1] + nw[2] * nw[2];
     /* coincident points give s = 0; collinear ones a cross product that is zero to rounding */
-    if (!(s[0] > 0.0) || !(s[1] > 0.0) || !(s[2] > 0.0) || !(area2 > 1e-20 * s[0] * s[1]))
+    if (!(s[0] > 0.0) || !(s[1] > 0.0) || !(s[2] > 0.0) || !(area2 > 1e-20 * s[0] * s[1] * s[2] / s[lg]))
         return all_finite(X, 9) ? CPOSE_ERR_DEGENERATE : CPOSE_ERR_NONFINITE;
+    /* a vertex far from the other two (s_short < 1e-4 s_long): the depth refinement uses the difference
+     * of its two long equations, s_a - s_b = (e_a - e_b) . (e_a + e_b) with e_a - e_b = +-e_short */
+    far_vertex fvx, *fv = NULL;
+    double kfar = 0.0;
+    if (s[sh] < 1e-4 * s[lg]) {
+        static const int opp[3] = {2, 1, 0};         /* vertex opposite edge q */
+        static const int ends[3][2] = {{0, 1}, {0, 2}, {1, 2}}; /* vertices of edge q */
+        static const int other[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+        fvx.v = opp[sh], fvx.a = other[sh][0], fvx.b = other[sh][1];
+        /* the near vertex of edge a / b: the end that is not v */
+        fvx.i = ends[fvx.a][0] == fvx.v ? ends[fvx.a][1] : ends[fvx.a][0];
+        fvx.j = ends[fvx.b][0] == fvx.v ? ends[fvx.b][1] : ends[fvx.b][0];
+        /* edges as vectors from their first to their second vertex; both a and b contain v, and the
+         * difference of the far-vertex edges, oriented from v, is X_i - X_j */
+        const double *E[3] = {e12, e13, e23};
+        const double sa = fvx.v == ends[fvx.a][0] ? 1.0 : -1.0, sb = fvx.v == ends[fvx.b][0] ? 1.0 : -1.0;
+        double ds = 0.0, nd = 0.0, ns = 0.0;
+        for (int k = 0; k < 3; ++k) {
+            /* u = X_i - X_v, w = X_j - X_v (scaled): s_a - s_b = (u - w) . (u + w), u - w = X_i - X_j */
+            const double u = sa * E[fvx.a][k], wv = sb * E[fvx.b][k];
+            const double dq = (fvx.i < fvx.j ? -1.0 : 1.0) * E[sh][k]; /* X_i - X_j */
+            ds += dq * (u + wv);
+            nd += dq * dq, ns += (u + wv) * (u + wv);
+        }
+        fvx.ds = ds;
+        fvx.scale = sqrt(nd * ns);
+        fv = &fvx;
+        kfar = -ds / sqrt(ns);
+    }
 
+    /* world frame B_w (rows: unit edge 12, in-plane normal, plane normal) */
+    const double inv12 = 1.0 / sqrt(s[0]), invA = 1.0 / sqrt(area2);
+    double bw[3][3];
+    for (int m = 0; m < 3; ++m)
+        bw[0][m] = e12[m] * inv12, bw[2][m] = nw[m] * invA;
+    bw[1][0] = bw[2][1] * bw[0][2] - bw[2][2] * bw[0][1];
+    bw[1][1] = bw[2][2] * bw[0][0] - bw[2][0] * bw[0][2];
+    bw[1][2] = bw[2][0] * bw[0][1] - bw[2][1] * bw[0][0];
+    int wok;
+    {
+        const double n0 = bw[0][0] * bw[0][0] + bw[0][1] * bw[0][1] + bw[0][2] * bw[0][2];
+        const double n2 = bw[2][0] * bw[2][0] + bw[2][1] * bw[2][1] + bw[2][2] * bw[2][2];
+        const double o02 = bw[0][0] * bw[2][0] + bw[0][1] * bw[2][1] + bw[0][2] * bw[2][2];
+        wok = fabs(n0 - 1.0) <= 1e-10 && fabs(n2 - 1.0) <= 1e-10 && fabs(o02) <= 1e-10;
+    }
+    /* |X_i| (max-abs), for the anchor of t and the validation */
+    double xn[3];
+    for (int i = 0; i < 3; ++i)
+        xn[i] = MAXD(fabs(X[3 * i]), MAXD(fabs(X[3 * i + 1]), fabs(X[3 * i + 2])));
+    const double ssum = s[0] + s[1] + s[2];
+    const int ka = xn[0] <= xn[1] ? (xn[0] <= xn[2] ? 0 : 2) : (xn[1] <= xn[2] ? 1 : 2);
+
+    double init[4][3];
+    int ninit = 0, count = 0;
+    double found[4][3];
+    if (fv && s[sh] < 1e-8 * s[lg]) {
+        /* Far point v (|X_v - X_i| >= 1e4 |X_i - X_j|): the conic pencil is too unbalanced to give
+         * usable depths, so the limit of the difference equation starts Gauss-Newton instead:
+         * (P_i - P_j) . (P_i + P_j - 2 P_v) = (X_i - X_j) . (X_i + X_j - 2 X_v) tends to
+         *   l_i c_a - l_j c_b = k = -ds / |X_i + X_j - 2 X_v|   (error O(|X_i - X_j| / |X_v - X_i|)),
+         * which with l_i^2 + l_j^2 - 2 c_q l_i l_j = s_q gives (l_i, l_j) by a quadratic and l_v from
+         * edge b. Every solution has near depths O(|X_i - X_j| / sin angle(f_i, f_j)), so all of them
+         * are near this limit (at most 2 in front). */
+        const double ca = c[fvx.a], cb = c[fvx.b], cq = c[sh];
+        const int sw = fabs(cb) > fabs(ca); /* solve for the variable with the larger coefficient */
+        const double cx = sw ? cb : ca, cy = sw ? ca : cb;
+        /* l_x = al + be l_y (x = i, y = j, or swapped, with the sign of k) */
+        const double al = (sw ? -kfar : kfar) / cx, be = cy / cx;
+        const double qA = (be - cq) * (be - cq) + w[sh], qB = 2.0 * al * (be - cq), qC = al * al - s[sh];
+        const double qD = qB * qB - 4.0 * qA * qC;
+        if (qD >= 0.0 && qA > 0.0) {
+            const double qq = -0.5 * (qB + copysign(sqrt(qD), qB));
+            const double ys[2] = {qq / qA, qq != 0.0 ? qC / qq : 0.0};
+            for (int r = 0; r < 2; ++r) {
+                const double ly = ys[r], lx = al + be * ly;
+                const double li = sw ? ly : lx, lj = sw ? lx : ly;
+                const double disc_v = s[fvx.b] - lj * lj * w[fvx.b];
+                if (!(li > 0.0 && lj > 0.0 && disc_v > 0.0))
+                    continue;
+                init[ninit][fvx.i] = li, init[ninit][fvx.j] = lj;
+                init[ninit][fvx.v] = cb * lj + sqrt(disc_v);
+                ninit++;
+            }
+        }
+        goto candidates;
+    }
+
+    /* s23 - s13 = (e23 - e13) . (e23 + e13) = -e12 . (e13 + e23) without cancellation (point 3 far:
+     * the relabelling in cpose_p3p puts a far point there), and w13 - w23 likewise from
+     * d13 - d23 = f3 . (f2 - f1) */
+    double s21 = s[2] - s[1], k3;
+    if (fv) { /* only then can s13 ~ s23 cancel (the relabelling puts the far point at 3) */
+        s21 = -(e12[0] * (e13[0] + e23[0]) + e12[1] * (e13[1] + e23[1]) + e12[2] * (e13[2] + e23[2]));
+        const double d12x = f[2][0] * (f[1][0] - f[0][0]) + f[2][1] * (f[1][1] - f[0][1]) + f[2][2] * (f[1][2] - f[0][2]);
+        k3 = s[1] * (s[2] * (d12x * (2.0 - dd[1] - dd[2])) + w[2] * s21); /* s1 (s2 w1 - s1 w2) */
+    } else {
+        k3 = s[1] * (s[2] * w[1] - s[1] * w[2]);
+    }
     /* the two conics (symmetric, stored as 11 12 13 22 23 33) */
     const double D1[6] = {s[2], -s[2] * c[0], 0.0, s[2] - s[0], s[0] * c[2], -s[0]};
-    const double D2[6] = {s[2], 0.0, -s[2] * c[1], -s[1], s[1] * c[2], s[2] - s[1]};
+    const double D2[6] = {s[2], 0.0, -s[2] * c[1], -s[1], s[1] * c[2], s21};
     /* det(D1 + g D2) = -s23 (k0 + k1 g + k2 g^2 + k3 g^3), expanded and factored by sympy, written
      * with 1 - c^2 = w and 1 - c12 c13 c23 from the d_ij (accurate for narrow fields of view) */
     const double e3 = dd[0] + dd[1] + dd[2] - dd[0] * dd[1] - dd[0] * dd[2] - dd[1] * dd[2] + dd[0] * dd[1] * dd[2];
     const double k0 = s[0] * (s[2] * w[0] - s[0] * w[2]);
-    const double k3 = s[1] * (s[2] * w[1] - s[1] * w[2]);
-    const double k1 = 2.0 * s[0] * s[2] * e3 - w[0] * s[2] * (s[2] - s[1]) - w[2] * s[0] * (s[0] + 2.0 * s[1]);
+    const double k1 = 2.0 * s[0] * s[2] * e3 - w[0] * s[2] * s21 - w[2] * s[0] * (s[0] + 2.0 * s[1]);
     const double k2 = 2.0 * s[1] * s[2] * e3 - w[1] * s[2] * (s[2] - s[0]) - w[2] * s[1] * (s[1] + 2.0 * s[0]);
 
     /* real degenerate members D0 = w1 D1 + w2 D2: roots of the cubic in g = w2 / w1 when
@@ -299,21 +524,7 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
      * other one is the near-degenerate part of D0). */
     const double *E = fabs(best_w1) < fabs(best_w2) ? D1 : D2; /* |D1| ~ |D2| ~ s^2 */
 
-    /* world frame B_w (rows: unit edge 12, in-plane normal, plane normal) */
-    const double inv12 = 1.0 / sqrt(s[0]), invA = 1.0 / sqrt(area2);
-    double bw[3][3];
-    for (int m = 0; m < 3; ++m)
-        bw[0][m] = e12[m] * inv12, bw[2][m] = nw[m] * invA;
-    bw[1][0] = bw[2][1] * bw[0][2] - bw[2][2] * bw[0][1];
-    bw[1][1] = bw[2][2] * bw[0][0] - bw[2][0] * bw[0][2];
-    bw[1][2] = bw[2][0] * bw[0][1] - bw[2][1] * bw[0][0];
-    double xc[3];
-    for (int m = 0; m < 3; ++m)
-        xc[m] = (X[m] + X[3 + m] + X[6 + m]) * (1.0 / 3.0);
-    const double ssum = s[0] + s[1] + s[2];
 
-    int count = 0;
-    double found[4][3];
     for (int li = 0; li < 2; ++li) {
         const double *l = lines[li];
         /* the plane l . Lambda = 0 by the two coordinates other than its largest, mm:
@@ -328,11 +539,19 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
         const int pi = oth[mm][0], pj = oth[mm][1];
         const double a1 = -l[pi] / l[mm], a2 = -l[pj] / l[mm];
         /* restricted form of E: qa x^2 + 2 qb x y + qc y^2 (sparse g1, g2) */
-        const double Epp = E[sidx[pi][pi]], Epq = E[sidx[pi][pj]], Eqq = E[sidx[pj][pj]];
-        const double Epm = E[sidx[pi][mm]], Eqm = E[sidx[pj][mm]], Emm = E[sidx[mm][mm]];
-        const double qa = Epp + a1 * (2.0 * Epm + a1 * Emm);
-        const double qb = Epq + a1 * Eqm + a2 * Epm + a1 * a2 * Emm;
-        const double qc = Eqq + a2 * (2.0 * Eqm + a2 * Emm);
+        double qa, qb, qc;
+        restrict_form(E, pi, pj, mm, a1, a2, &qa, &qb, &qc);
+        if (fv) {
+            /* with a far point one of D1, D2 nearly contains the line (its restricted form is
+             * rounding): use the one whose restricted form is larger relative to the conic */
+            const double *E2 = E == D1 ? D2 : D1;
+            double ra, rb, rc;
+            restrict_form(E2, pi, pj, mm, a1, a2, &ra, &rb, &rc);
+            const double m1 = (qa * qa + 2.0 * qb * qb + qc * qc) * frob2(E2);
+            const double m2 = (ra * ra + 2.0 * rb * rb + rc * rc) * frob2(E);
+            if (m2 > m1)
+                qa = ra, qb = rb, qc = rc;
+        }
         double qd = qb * qb - qa * qc;
         if (qd < 0.0) {
             /* the line meets the conic in complex points, unless it is tangent to rounding: then the
@@ -358,10 +577,18 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
             double kap = sqrt(ssum / mq);
             if (L[0] < 0.0)
                 kap = -kap;
-            double lam[3] = {kap * L[0], kap * L[1], kap * L[2]};
+            const double lam[3] = {kap * L[0], kap * L[1], kap * L[2]};
             if (!(lam[0] > 0.0 && lam[1] > 0.0 && lam[2] > 0.0))
                 continue;
-            const int conv = refine_depths(lam, dd, s);
+            init[ninit][0] = lam[0], init[ninit][1] = lam[1], init[ninit][2] = lam[2];
+            ninit++;
+        }
+    }
+candidates:
+    for (int ci = 0; ci < ninit; ++ci) {
+        {
+            double lam[3] = {init[ci][0], init[ci][1], init[ci][2]};
+            const int conv = fv ? refine_depths_far(lam, dd, s, fv) : refine_depths(lam, dd, s);
             if (!conv || !(lam[0] > 0.0 && lam[1] > 0.0 && lam[2] > 0.0))
                 continue;
             int dup = 0;
@@ -372,19 +599,23 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
                 continue;
             found[count][0] = lam[0], found[count][1] = lam[1], found[count][2] = lam[2];
 
-            /* camera frame B_c from P_i = l_i f_i, built like B_w. With the distances reproduced to
-             * rounding (conv == 2) |P2 - P1| is the world edge, whose norm is reused; the normal is
-             * normalised by its own (the area of a thin triangle is less accurate than its edges). */
+            /* camera frame B_c from P_i = l_i f_i, built like B_w (the normal from the same two edges).
+             * With the distances reproduced to rounding (conv == 2) |P2 - P1| is the world edge, whose
+             * norm is reused; the normal is normalised by its own (the area of a thin triangle is less
+             * accurate than its edges). */
             double P[3][3];
             for (int i = 0; i < 3; ++i)
                 for (int m = 0; m < 3; ++m)
                     P[i][m] = lam[i] * f[i][m];
-            double c12[3], c13[3], bc[3][3];
+            double c12[3], c13[3], c23[3], bc[3][3];
             for (int m = 0; m < 3; ++m)
-                c12[m] = P[1][m] - P[0][m], c13[m] = P[2][m] - P[0][m];
-            bc[2][0] = c12[1] * c13[2] - c12[2] * c13[1];
-            bc[2][1] = c12[2] * c13[0] - c12[0] * c13[2];
-            bc[2][2] = c12[0] * c13[1] - c12[1] * c13[0];
+                c12[m] = P[1][m] - P[0][m], c13[m] = P[2][m] - P[0][m], c23[m] = P[2][m] - P[1][m];
+            {
+                const double *ca = lg == 0 ? c13 : c12, *cb = lg == 2 ? c13 : c23;
+                bc[2][0] = ca[1] * cb[2] - ca[2] * cb[1];
+                bc[2][1] = ca[2] * cb[0] - ca[0] * cb[2];
+                bc[2][2] = ca[0] * cb[1] - ca[1] * cb[0];
+            }
             {
                 const double i1 = conv == 2 ? inv12 : 1.0 / sqrt(c12[0] * c12[0] + c12[1] * c12[1] + c12[2] * c12[2]);
                 const double i3 = 1.0 / sqrt(bc[2][0] * bc[2][0] + bc[2][1] * bc[2][1] + bc[2][2] * bc[2][2]);
@@ -394,16 +625,62 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
             bc[1][0] = bc[2][1] * bc[0][2] - bc[2][2] * bc[0][1];
             bc[1][1] = bc[2][2] * bc[0][0] - bc[2][0] * bc[0][2];
             bc[1][2] = bc[2][0] * bc[0][1] - bc[2][1] * bc[0][0];
-            cpose_pose *out = &poses[count];
+            /* the pose in locals (no aliasing with the inputs), written out once validated */
+            struct {
+                double R[9], t[3];
+            } pz, *out = &pz;
             for (int r = 0; r < 3; ++r)
                 for (int q = 0; q < 3; ++q)
                     out->R[3 * r + q] = bc[0][r] * bw[0][q] + bc[1][r] * bw[1][q] + bc[2][r] * bw[2][q];
-            for (int r = 0; r < 3; ++r) {
-                const double pc = (P[0][r] + P[1][r] + P[2][r]) * (sc / 3.0);
-                out->t[r] = pc - (out->R[3 * r] * xc[0] + out->R[3 * r + 1] * xc[1] + out->R[3 * r + 2] * xc[2]);
+            /* t = P_k - R X_k at the point with the smallest |X_k| (ka): its rounding, eps (|X_k| +
+             * |P_k|), is what every other point sees (a centroid would carry that of a far point), and
+             * |X_k| + |P_k| <= |X_k| + |P_j| + |X_k - X_j| <= 3 (|X_j| + |P_j|) for every j */
+            for (int r = 0; r < 3; ++r)
+                out->t[r] = sc * P[ka][r] -
+                            (out->R[3 * r] * X[3 * ka] + out->R[3 * r + 1] * X[3 * ka + 1] + out->R[3 * r + 2] * X[3 * ka + 2]);
+            /* Validation (issue 7, the contract): R orthonormal to 1e-9 and every point on its bearing
+             * and in front, |(R X_i + t) x f_i|^2 <= 1e-18 |R X_i + t|^2 + (64 eps (|X_i| + |t|))^2 (the
+             * second term the rounding of R X_i + t itself, which no pose in doubles avoids). A candidate
+             * that fails (extreme scenes where the depths are not resolved) is dropped. R = B_c B_w^T
+             * is orthonormal to the accuracy of the two frames, whose third rows are cross products
+             * of the other two: so |b0|^2 = |b2|^2 = 1 and b0 . b2 = 0 to 1e-10 for both frames
+             * (B_w checked once, wok) bound |R^T R - I| by 1e-9. The anchor point k is on its bearing
+             * by construction (P_k = l_k f_k, l_k > 0) up to that rounding, so the other two are tested. */
+            {
+                const double n0 = bc[0][0] * bc[0][0] + bc[0][1] * bc[0][1] + bc[0][2] * bc[0][2];
+                const double n2 = bc[2][0] * bc[2][0] + bc[2][1] * bc[2][1] + bc[2][2] * bc[2][2];
+                const double o02 = bc[0][0] * bc[2][0] + bc[0][1] * bc[2][1] + bc[0][2] * bc[2][2];
+                int ok = wok && fabs(n0 - 1.0) <= 1e-10 && fabs(n2 - 1.0) <= 1e-10 && fabs(o02) <= 1e-10;
+                const double *R = out->R;
+                const double tn = MAXD(fabs(out->t[0]), MAXD(fabs(out->t[1]), fabs(out->t[2])));
+                for (int i = 0; i < 3 && ok; ++i) {
+                    if (i == ka)
+                        continue;
+                    const double *x = X + 3 * i;
+                    double pc[3];
+                    for (int r = 0; r < 3; ++r)
+                        pc[r] = R[3 * r] * x[0] + R[3 * r + 1] * x[1] + R[3 * r + 2] * x[2] + out->t[r];
+                    const double cx = pc[1] * f[i][2] - pc[2] * f[i][1], cy = pc[2] * f[i][0] - pc[0] * f[i][2],
+                                 cz = pc[0] * f[i][1] - pc[1] * f[i][0];
+                    const double p2 = pc[0] * pc[0] + pc[1] * pc[1] + pc[2] * pc[2];
+                    const double rt = 64.0 * DBL_EPSILON * (xn[i] + tn);
+                    ok = pc[0] * f[i][0] + pc[1] * f[i][1] + pc[2] * f[i][2] > 0.0 &&
+                         cx * cx + cy * cy + cz * cz <= 1e-18 * p2 + rt * rt;
+                }
+                if (!ok)
+                    continue;
             }
+            memcpy(poses[count].R, pz.R, sizeof pz.R);
+            memcpy(poses[count].t, pz.t, sizeof pz.t);
             count++;
         }
     }
     return count;
+}
+
+int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose poses[4])
+{
+    if (!points_world || !bearings || !poses)
+        return CPOSE_ERR_INVALID_ARG;
+    return p3p_core(points_world, bearings, poses, 1);
 }

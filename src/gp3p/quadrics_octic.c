@@ -32,6 +32,9 @@
  *     solution) and the system is solved again with the next hidden variable, in which the
  *     cluster is separated; the union is returned (repeats, closer than 1e-7 relative, merged).
  *     The second pass runs on ~2.3 % of the gP3P calls and ~3.3 % of random planted systems.
+ * More accepted candidates than max_sol (only on near-degenerate systems: at most 8 isolated
+ * solutions exist) keep the max_sol with the smallest residual; CPOSE_ERR_BUFFER_TOO_SMALL is never
+ * returned.
  * Limits: solutions with |h|, |x| or |y| >= 1e8 are treated as at infinity (callers pass
  * well-scaled systems, gp3p.c's solutions are O(1)).
  * Deterministic: no random pre-rotation; every branch depends only on the input.
@@ -527,8 +530,23 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                     sol[dup][0] = z[0], sol[dup][1] = z[1], sol[dup][2] = z[2];
                 continue;
             }
-            if (count >= max_sol)
-                return CPOSE_ERR_BUFFER_TOO_SMALL;
+            if (count >= max_sol) {
+                /* More accepted candidates than slots. Three quadrics meet in at most 8 isolated
+                 * points (Bezout), so on a near-degenerate system (e.g. nearly collinear points far
+                 * from the origin: a near-positive-dimensional intersection) some candidates are
+                 * spurious. Keep the max_sol with the smallest residual on the three quadrics
+                 * (rather than failing with a status the callers do not document). */
+                int worst = -1;
+                double wr = res;
+                for (int o = 0; o < count; ++o) {
+                    const double ro = residual(k, sol[o]);
+                    if (ro > wr)
+                        wr = ro, worst = o;
+                }
+                if (worst >= 0)
+                    sol[worst][0] = z[0], sol[worst][1] = z[1], sol[worst][2] = z[2];
+                continue;
+            }
             /* Newton had to move h well beyond the root's accuracy: the octic's roots are
              * clustered here and one may be lost; so may be one when two roots merge (above) */
             if (fabs(z[hv] - h) > 1e-7 * MAXD(1.0, fabs(h)))

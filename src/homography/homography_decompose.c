@@ -4,9 +4,10 @@
  * Steps (equation numbers of Miraldo & Araujo):
  *  1. eq. 7: H^T H = V Sigma^2 V^T in closed form: the trigonometric solution of the characteristic
  *     cubic gives the most isolated eigenvalue, its eigenvector is a cross product of two rows of
- *     H^T H - mu I (the first stage of cpose_sym3_eig, see eig_start). The polish is then done on H
- *     itself rather than on H^T H: forming H^T H squares the condition (for a large t/d, sigma1 >> 1 >>
- *     sigma3, v2 and v3 would mix by eps sigma1^2 instead of eps sigma1), so one-sided Jacobi
+ *     H^T H - mu I (cpose__sym3_eig_closed_form, the first stage of cpose_sym3_eig, shared with it).
+ *     The polish is then done on H itself rather than on H^T H: forming H^T H squares the condition
+ *     (for a large t/d, sigma1 >> 1 >> sigma3, v2 and v3 would mix by eps sigma1^2 instead of
+ *     eps sigma1), so one-sided Jacobi
  *     (Hestenes) rotations on the columns of B = H V make them orthogonal, which is an SVD of H with
  *     sigma_i = |b_i| to full relative accuracy. The first rotation diagonalises the 2x2 complement;
  *     usually one sweep suffices. (cpose_sym3_eig with its own Jacobi polish of H^T H costs 0.32 us
@@ -33,26 +34,15 @@
 #include <cpose/homography.h>
 #include <cpose/linalg.h>
 
+#include "homography_internal.h"
+#include "linalg/linalg_internal.h" /* cpose__sym3_eig_closed_form, cpose__max_abs, inline vec3 kernels */
+
 #include <float.h>
 #include <math.h>
 
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static void mat3_vec(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; ++i) y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
-}
-
 static void normalise3(double v[3])
 {
-    double s = 1.0 / sqrt(dot3(v, v));
+    double s = 1.0 / sqrt(cpose__vec3_dot(v, v));
     v[0] *= s;
     v[1] *= s;
     v[2] *= s;
@@ -61,7 +51,8 @@ static void normalise3(double v[3])
 /* One Hestenes rotation making columns i and j of B orthogonal, applied to V as well; returns |tan|. */
 static double hestenes(double b[3][3], double v[3][3], int i, int j)
 {
-    double al = dot3(b[i], b[i]), be = dot3(b[j], b[j]), ga = dot3(b[i], b[j]);
+    double al = cpose__vec3_dot(b[i], b[i]), be = cpose__vec3_dot(b[j], b[j]);
+    double ga = cpose__vec3_dot(b[i], b[j]);
     /* inner products of computed columns are known to a few eps only: below that, nothing to do
      * (this also stops the endless O(1) rotations between columns of equal norm) */
     if (ga * ga <= (16.0 * DBL_EPSILON * DBL_EPSILON) * (al * be)) return 0.0;
@@ -86,60 +77,10 @@ static double hestenes(double b[3][3], double v[3][3], int i, int j)
     return fabs(t);
 }
 
-/* Starting basis for the SVD of H: closed-form (trigonometric) eigenvector of the most isolated
- * eigenvalue of the symmetric A = H^T H, completed to an orthonormal basis. This is the first stage of
- * cpose_sym3_eig; its Jacobi polish on A is replaced here by Hestenes sweeps on H V (see step 1),
- * which also diagonalise the complement, at half the cost of the full kernel (the 0.3 us budget). */
-static void eig_start(const double A[6], double v[3][3])
-{
-    /* A packed: a00 a01 a02 a11 a12 a22 */
-    double q = (A[0] + A[3] + A[5]) / 3.0;
-    double b00 = A[0] - q, b11 = A[3] - q, b22 = A[5] - q;
-    double p2 = (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (A[1] * A[1] + A[2] * A[2] + A[4] * A[4])) / 6.0;
-    int ax = 0;
-    double x[3] = { 1.0, 0.0, 0.0 };
-    if (p2 > 0.0) {
-        double p = sqrt(p2);
-        double c00 = b00 / p, c11 = b11 / p, c22 = b22 / p, c01 = A[1] / p, c02 = A[2] / p, c12 = A[4] / p;
-        double r = 0.5 * (c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02)
-                          + c02 * (c01 * c12 - c11 * c02));
-        r = r > 1.0 ? 1.0 : (r < -1.0 ? -1.0 : r);
-        /* eigenvalues of C: 2 cos(phi + 2 pi k / 3); the isolated one is the top (r >= 0) or bottom one */
-        double phi = acos(r) / 3.0;
-        double mu = r >= 0.0 ? 2.0 * cos(phi) : 2.0 * cos(phi + 2.0943951023931954923);
-        double r0[3] = { c00 - mu, c01, c02 }, r1[3] = { c01, c11 - mu, c12 }, r2[3] = { c02, c12, c22 - mu };
-        double y[3][3];
-        cross3(r0, r1, y[0]);
-        cross3(r0, r2, y[1]);
-        cross3(r1, r2, y[2]);
-        int best = 0;
-        double nb = dot3(y[0], y[0]);
-        for (int k = 1; k < 3; ++k) {
-            double nk = dot3(y[k], y[k]);
-            if (nk > nb) {
-                nb = nk;
-                best = k;
-            }
-        }
-        if (nb > 0.0) {
-            double s = 1.0 / sqrt(nb);
-            for (int k = 0; k < 3; ++k) x[k] = y[best][k] * s;
-        }
-    }
-    if (fabs(x[1]) < fabs(x[ax])) ax = 1;
-    if (fabs(x[2]) < fabs(x[ax])) ax = 2;
-    double e[3] = { 0.0, 0.0, 0.0 };
-    e[ax] = 1.0;
-    for (int k = 0; k < 3; ++k) v[0][k] = x[k];
-    cross3(x, e, v[1]);
-    normalise3(v[1]);
-    cross3(x, v[1], v[2]);
-}
-
 static double dist3(const double a[3], const double b[3])
 {
     double d[3] = { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-    return sqrt(dot3(d, d));
+    return sqrt(cpose__vec3_dot(d, d));
 }
 
 static void swap3(double a[3], double b[3])
@@ -158,25 +99,31 @@ static void rotation_from_pair(const double v2[3], const double u[3], const doub
                                double R[9], double n[3], double rn[3])
 {
     double w2[3];
-    double p = dot3(hu, w1);
+    double p = cpose__vec3_dot(hu, w1);
     for (int k = 0; k < 3; ++k) w2[k] = hu[k] - p * w1[k];
     normalise3(w2);
-    cross3(v2, u, n);
-    cross3(w1, w2, rn);
+    cpose__vec3_cross(v2, u, n);
+    cpose__vec3_cross(w1, w2, rn);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) R[3 * i + j] = w1[i] * v2[j] + w2[i] * u[j] + rn[i] * n[j];
+}
+
+/* Hs = H / max|h_ij| (a positive factor: the sign is kept); -1 for H = 0. */
+static int scale_by_max(const double H[9], double Hs[9])
+{
+    double hm = cpose__max_abs(H, 9);
+    if (hm == 0.0) return -1;
+    double rh = 1.0 / hm;
+    for (int i = 0; i < 9; ++i) Hs[i] = H[i] * rh;
+    return 0;
 }
 
 /* Decomposition of a finite H with the given sign. Writes 4 solutions (or 1 for a pure rotation) and
  * returns their count, or a negative status. */
 static int decompose_core(const double H[9], cpose_homography_motion sol[4])
 {
-    double hm = 0.0;
-    for (int i = 0; i < 9; ++i)
-        if (fabs(H[i]) > hm) hm = fabs(H[i]);
-    if (hm == 0.0) return CPOSE_ERR_DEGENERATE;
-    double Hs[9], rh = 1.0 / hm;
-    for (int i = 0; i < 9; ++i) Hs[i] = H[i] * rh;
+    double Hs[9];
+    if (scale_by_max(H, Hs) < 0) return CPOSE_ERR_DEGENERATE;
 
     /* eq. 7: A = H^T H (packed upper triangle) */
     double A[6];
@@ -185,9 +132,13 @@ static int decompose_core(const double H[9], cpose_homography_motion sol[4])
         for (int k = 0; k < 6; ++k)
             A[k] = Hs[I[k]] * Hs[J[k]] + Hs[3 + I[k]] * Hs[3 + J[k]] + Hs[6 + I[k]] * Hs[6 + J[k]];
     }
-    double v[3][3], b[3][3];
-    eig_start(A, v);
-    for (int k = 0; k < 3; ++k) mat3_vec(Hs, v[k], b[k]);
+    /* closed-form start (stage 1 of cpose_sym3_eig): v[0] the isolated eigenvector of A, v[1], v[2]
+     * its complement; the Hestenes sweeps below replace its Jacobi polish on A (see step 1) */
+    double v[3][3], b[3][3], Q[9];
+    cpose__sym3_eig_closed_form(A, Q);
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 3; ++i) v[k][i] = Q[3 * i + k];
+    for (int k = 0; k < 3; ++k) cpose__mat3_vec(Hs, v[k], b[k]);
     /* Hestenes sweeps: the first rotation diagonalises the complement of the isolated eigenvector,
      * the others remove the closed-form error; quadratic convergence, normally one sweep. */
     int sweep = 0;
@@ -202,7 +153,7 @@ static int decompose_core(const double H[9], cpose_homography_motion sol[4])
     if (sweep == 10) return CPOSE_ERR_NO_CONVERGENCE;
     /* squared singular values sigma_i^2 = |b_i|^2, descending */
     double q[3];
-    for (int k = 0; k < 3; ++k) q[k] = dot3(b[k], b[k]);
+    for (int k = 0; k < 3; ++k) q[k] = cpose__vec3_dot(b[k], b[k]);
     for (int i = 0; i < 2; ++i)
         for (int j = i + 1; j < 3; ++j)
             if (q[j] > q[i]) {
@@ -256,7 +207,7 @@ static int decompose_core(const double H[9], cpose_homography_motion sol[4])
         cpose_homography_motion *a = &sol[m];
         rotation_from_pair(v[1], u, hv2, hu, a->R, n, rn);
         /* eq. 6: t/d = (H - R) n = H n - R n, with H n from the columns b_k = H v_k */
-        double c0 = dot3(n, v[0]), c1 = dot3(n, v[1]), c2 = dot3(n, v[2]);
+        double c0 = cpose__vec3_dot(n, v[0]), c1 = cpose__vec3_dot(n, v[1]), c2 = cpose__vec3_dot(n, v[2]);
         for (int k = 0; k < 3; ++k) hn[k] = c0 * b[0][k] + c1 * b[1][k] + c2 * b[2][k];
         for (int k = 0; k < 3; ++k) {
             a->normal[k] = n[k];
@@ -280,6 +231,18 @@ static int decompose_core(const double H[9], cpose_homography_motion sol[4])
     return 4;
 }
 
+long cpose__homography_sign_vote(const double H[9], const double *x1, const double *x2, size_t n)
+{
+    long vote = 0;
+    for (size_t i = 0; i < n; ++i) {
+        double hx[3];
+        cpose__mat3_vec(H, x1 + 3 * i, hx);
+        double e = cpose__vec3_dot(x2 + 3 * i, hx);
+        vote += (e > 0.0) - (e < 0.0);
+    }
+    return vote;
+}
+
 static int all_finite(const double *x, size_t n)
 {
     for (size_t i = 0; i < n; ++i)
@@ -300,26 +263,16 @@ int cpose_homography_decompose(const double H[9], const double *x1, const double
 
     /* Sign of H from x2 ~ +H x1 (positive depth in both views): majority vote, ties by the sum of
      * normalised values. */
-    double hm = 0.0;
-    for (int i = 0; i < 9; ++i)
-        if (fabs(H[i]) > hm) hm = fabs(H[i]);
-    if (hm == 0.0) return CPOSE_ERR_DEGENERATE;
-    double Hs[9], rh = 1.0 / hm;
-    for (int i = 0; i < 9; ++i) Hs[i] = H[i] * rh;
-    long vote = 0;
+    double Hs[9];
+    if (scale_by_max(H, Hs) < 0) return CPOSE_ERR_DEGENERATE;
+    long vote = cpose__homography_sign_vote(Hs, x1, x2, n);
     double sum = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        double hx[3];
-        mat3_vec(Hs, x1 + 3 * i, hx);
-        double e = dot3(x2 + 3 * i, hx);
-        vote += (e > 0.0) - (e < 0.0);
-    }
     if (vote == 0) /* tie: the sum of cosines decides */
         for (size_t i = 0; i < n; ++i) {
             double hx[3];
-            mat3_vec(Hs, x1 + 3 * i, hx);
-            double den = sqrt(dot3(hx, hx) * dot3(x2 + 3 * i, x2 + 3 * i));
-            if (den > 0.0) sum += dot3(x2 + 3 * i, hx) / den;
+            cpose__mat3_vec(Hs, x1 + 3 * i, hx);
+            double den = sqrt(cpose__vec3_dot(hx, hx) * cpose__vec3_dot(x2 + 3 * i, x2 + 3 * i));
+            if (den > 0.0) sum += cpose__vec3_dot(x2 + 3 * i, hx) / den;
         }
     if (vote < 0 || (vote == 0 && sum < 0.0))
         for (int i = 0; i < 9; ++i) Hs[i] = -Hs[i];
@@ -340,12 +293,12 @@ int cpose_homography_decompose(const double H[9], const double *x1, const double
     for (int k = 0; k < 4; ++k) {
         const cpose_homography_motion *a = &sol[k];
         double rn[3];
-        mat3_vec(a->R, a->normal, rn);
-        double g = 1.0 + dot3(rn, a->t_over_d); /* d2 / d = det(H / sigma2) */
+        cpose__mat3_vec(a->R, a->normal, rn);
+        double g = 1.0 + cpose__vec3_dot(rn, a->t_over_d); /* d2 / d = det(H / sigma2) */
         cnt[k] = 0;
         for (size_t i = 0; i < n; ++i) {
-            double z1 = dot3(a->normal, x1 + 3 * i);
-            double z2 = g * dot3(rn, x2 + 3 * i);
+            double z1 = cpose__vec3_dot(a->normal, x1 + 3 * i);
+            double z2 = g * cpose__vec3_dot(rn, x2 + 3 * i);
             if (z1 > 0.0 && z2 > 0.0) ++cnt[k];
         }
         if (cnt[k] > best) best = cnt[k];

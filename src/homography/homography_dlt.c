@@ -11,6 +11,8 @@
 #include <cpose/homography.h>
 #include <cpose/linalg.h>
 
+#include "homography_internal.h"
+
 #include <float.h>
 #include <math.h>
 
@@ -175,13 +177,7 @@ int cpose_homography_dlt(const double *x1, const double *x2, size_t n, double H[
     if (!(f > 0.0) || !isfinite(f)) return CPOSE_ERR_DEGENERATE;
     for (int k = 0; k < 9; ++k) H[k] /= f;
     /* the sign vote on the final (unit-norm) H, exactly as a caller would evaluate it */
-    long vote = 0;
-    for (size_t i = 0; i < n; ++i) {
-        double hx[3];
-        cpose_mat3_vec(H, x1 + 3 * i, hx);
-        double e = cpose_vec3_dot(x2 + 3 * i, hx);
-        vote += (e > 0.0) - (e < 0.0);
-    }
+    long vote = cpose__homography_sign_vote(H, x1, x2, n);
     if (vote < 0)
         for (int k = 0; k < 9; ++k) H[k] = -H[k];
     return CPOSE_OK;

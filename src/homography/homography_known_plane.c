@@ -23,22 +23,11 @@
  * in the paper's central case, Sec. II-C, where H and -H are both solutions).
  */
 #include <cpose/homography.h>
+#include <cpose/linalg.h>
+
+#include "linalg/linalg_internal.h" /* cpose__vec3_dot, cpose__vec3_cross, cpose__mat3_vec */
 
 #include <math.h>
-
-static double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static void mat3_vec(const double A[9], const double x[3], double y[3])
-{
-    for (int i = 0; i < 3; ++i) y[i] = A[3 * i] * x[0] + A[3 * i + 1] * x[1] + A[3 * i + 2] * x[2];
-}
 
 /* Above this value of ||H||_F / lambda (about 1/sqrt(eps)), the term t pi_bar^T / pi_0 swamps the
  * rotation: R would carry only half the digits (rounding of H alone costs kappa * eps). */
@@ -55,9 +44,9 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
     /* scale by max |pi_bar_i| first: |pi_bar|^2 may underflow or overflow */
     double pm = fmax(fabs(plane[0]), fmax(fabs(plane[1]), fabs(plane[2])));
     if (!(pm > 0.0)) return CPOSE_ERR_DEGENERATE; /* no plane normal */
-    double pb[3] = { plane[0] / pm, plane[1] / pm, plane[2] / pm };
-    double pn = sqrt(dot3(pb, pb));
-    double n[3] = { pb[0] / pn, pb[1] / pn, pb[2] / pn };
+    double rpm = 1.0 / pm, pb[3] = { plane[0] * rpm, plane[1] * rpm, plane[2] * rpm };
+    double pn = sqrt(cpose__vec3_dot(pb, pb)), rpn = 1.0 / pn;
+    double n[3] = { pb[0] * rpn, pb[1] * rpn, pb[2] * rpn };
     double dist = (plane[3] / pm) / pn; /* signed distance of the plane from the source origin */
     /* pi_0 = 0: the plane passes through the origin and eq. 4 (division by pi_0) does not exist. */
     if (dist == 0.0) return CPOSE_ERR_DEGENERATE;
@@ -68,9 +57,9 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
     for (int i = 0; i < 9; ++i)
         if (fabs(H[i]) > hm) hm = fabs(H[i]);
     if (hm == 0.0) return CPOSE_ERR_DEGENERATE;
-    double Hs[9], hf2 = 0.0;
+    double Hs[9], hf2 = 0.0, rhm = 1.0 / hm;
     for (int i = 0; i < 9; ++i) {
-        Hs[i] = H[i] / hm;
+        Hs[i] = H[i] * rhm;
         hf2 += Hs[i] * Hs[i];
     }
 
@@ -80,17 +69,17 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
     if (fabs(n[2]) < fabs(n[ax])) ax = 2;
     double ea[3] = { 0.0, 0.0, 0.0 }, e1[3], e2[3];
     ea[ax] = 1.0;
-    cross3(n, ea, e1);
-    double ne1 = sqrt(dot3(e1, e1));
-    for (int k = 0; k < 3; ++k) e1[k] /= ne1;
-    cross3(n, e1, e2); /* e1 x (n x e1) = n */
+    cpose__vec3_cross(n, ea, e1);
+    double ne1 = 1.0 / sqrt(cpose__vec3_dot(e1, e1));
+    for (int k = 0; k < 3; ++k) e1[k] *= ne1;
+    cpose__vec3_cross(n, e1, e2); /* e1 x (n x e1) = n */
 
     double a[3], b[3], c[3];
-    mat3_vec(Hs, e1, a); /* = lambda R e1 */
-    mat3_vec(Hs, e2, b); /* = lambda R e2 */
-    cross3(a, b, c);
-    double aa = dot3(a, a), bb = dot3(b, b), ab = dot3(a, b);
-    double sd = sqrt(dot3(c, c)); /* sqrt(det M^T M), M = [a b], computed without cancellation */
+    cpose__mat3_vec(Hs, e1, a); /* = lambda R e1 */
+    cpose__mat3_vec(Hs, e2, b); /* = lambda R e2 */
+    cpose__vec3_cross(a, b, c);
+    double aa = cpose__vec3_dot(a, a), bb = cpose__vec3_dot(b, b), ab = cpose__vec3_dot(a, b);
+    double sd = sqrt(cpose__vec3_dot(c, c)); /* sqrt(det M^T M), M = [a b], computed without cancellation */
     /* H must map the plane onto a plane: a rank-deficient restriction has no rotation. */
     if (!(sd > 1e-14 * (aa + bb))) return CPOSE_ERR_DEGENERATE;
 
@@ -101,20 +90,23 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
     double lambda = 0.5 * tau; /* tr(sqrt S) / 2 */
     if (sqrt(hf2) > KNOWN_PLANE_MAX_KAPPA * lambda) return CPOSE_ERR_DEGENERATE;
 
-    double r1[3], r2[3], r3[3];
+    double r1[3], r2[3], r3[3], rsd = 1.0 / sd;
     for (int k = 0; k < 3; ++k) {
-        r1[k] = (r * a[k] - q * b[k]) / sd;
-        r2[k] = (p * b[k] - q * a[k]) / sd;
+        r1[k] = (r * a[k] - q * b[k]) * rsd;
+        r2[k] = (p * b[k] - q * a[k]) * rsd;
     }
-    /* Q is orthonormal to eps * cond(M); re-orthonormalise so that R is a rotation to rounding also
-     * for an H far from rigid on the plane (a no-op for a homography of the plane). */
-    double l1 = 1.0 / sqrt(dot3(r1, r1));
-    for (int k = 0; k < 3; ++k) r1[k] *= l1;
-    double c12 = dot3(r1, r2);
-    for (int k = 0; k < 3; ++k) r2[k] -= c12 * r1[k];
-    double l2 = 1.0 / sqrt(dot3(r2, r2));
-    for (int k = 0; k < 3; ++k) r2[k] *= l2;
-    cross3(r1, r2, r3); /* R n */
+    /* Q is orthonormal to eps * cond(M): re-orthonormalise when that shows, so that R is a rotation to
+     * rounding also for an H far from rigid on the plane (never needed for a homography of the plane) */
+    double n1 = cpose__vec3_dot(r1, r1), n2 = cpose__vec3_dot(r2, r2), c12 = cpose__vec3_dot(r1, r2);
+    if (fabs(c12) > 1e-14 || fabs(n1 - 1.0) > 1e-14 || fabs(n2 - 1.0) > 1e-14) {
+        double l1 = 1.0 / sqrt(n1);
+        for (int k = 0; k < 3; ++k) r1[k] *= l1;
+        c12 = cpose__vec3_dot(r1, r2);
+        for (int k = 0; k < 3; ++k) r2[k] -= c12 * r1[k];
+        double l2 = 1.0 / sqrt(cpose__vec3_dot(r2, r2));
+        for (int k = 0; k < 3; ++k) r2[k] *= l2;
+    }
+    cpose__vec3_cross(r1, r2, r3); /* R n */
 
     /* R = r1 e1^T + r2 e2^T + r3 n^T */
     for (int i = 0; i < 3; ++i)
@@ -122,9 +114,10 @@ int cpose_homography_decompose_known_plane(const double H[9], const double plane
 
     /* t = H X0 / lambda - R X0 with X0 = dist n on the plane, R X0 = dist r3. */
     double hn[3];
-    mat3_vec(Hs, n, hn);
+    cpose__mat3_vec(Hs, n, hn);
+    double rl = 1.0 / lambda;
     for (int k = 0; k < 3; ++k) {
-        out->t[k] = dist * (hn[k] / lambda - r3[k]);
+        out->t[k] = dist * (hn[k] * rl - r3[k]);
         if (!isfinite(out->t[k])) return CPOSE_ERR_DEGENERATE; /* t not representable (plane too far) */
     }
     return 1;

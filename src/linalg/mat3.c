@@ -12,16 +12,6 @@ int cpose__all_finite(const double *a, int n)
     return acc == 0.0;
 }
 
-double cpose__max_abs(const double *a, int n)
-{
-    double m = 0.0;
-    for (int i = 0; i < n; ++i) {
-        double v = fabs(a[i]);
-        if (v > m) m = v;
-    }
-    return m;
-}
-
 void cpose__jacobi_rot(double app, double aqq, double apq, double *c, double *s, double *t)
 {
     double theta = (aqq - app) / (2.0 * apq);
@@ -37,18 +27,9 @@ void cpose__jacobi_rot(double app, double aqq, double apq, double *c, double *s,
     *s = tt * *c;
 }
 
-void cpose_vec3_cross(const double a[3], const double b[3], double out[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1];
-    double y = a[2] * b[0] - a[0] * b[2];
-    double z = a[0] * b[1] - a[1] * b[0];
-    out[0] = x; out[1] = y; out[2] = z; /* out may alias a or b */
-}
+void cpose_vec3_cross(const double a[3], const double b[3], double out[3]) { cpose__vec3_cross(a, b, out); }
 
-double cpose_vec3_dot(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+double cpose_vec3_dot(const double a[3], const double b[3]) { return cpose__vec3_dot(a, b); }
 
 double cpose_vec3_norm(const double a[3])
 {
@@ -89,13 +70,7 @@ void cpose_mat3_mul_nt(const double A[9], const double B[9], double C[9])
             C[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
 }
 
-void cpose_mat3_vec(const double A[9], const double x[3], double y[3])
-{
-    double y0 = A[0] * x[0] + A[1] * x[1] + A[2] * x[2];
-    double y1 = A[3] * x[0] + A[4] * x[1] + A[5] * x[2];
-    double y2 = A[6] * x[0] + A[7] * x[1] + A[8] * x[2];
-    y[0] = y0; y[1] = y1; y[2] = y2; /* y may alias x */
-}
+void cpose_mat3_vec(const double A[9], const double x[3], double y[3]) { cpose__mat3_vec(A, x, y); }
 
 void cpose_mat3_transpose(const double A[9], double At[9])
 {

@@ -22,6 +22,61 @@ static void sym3_apply(const double S[6], const double x[3], double y[3])
     y[2] = S[2] * x[0] + S[4] * x[1] + S[5] * x[2];
 }
 
+/* Stage 1 and 2 (see the top of the file): the closed-form basis Q for a packed symmetric S. */
+void cpose__sym3_eig_closed_form(const double S[6], double Q[9])
+{
+    for (int i = 0; i < 9; ++i) Q[i] = (i % 4 == 0) ? 1.0 : 0.0;
+    double q = (S[0] + S[3] + S[5]) / 3.0;
+    double b00 = S[0] - q, b11 = S[3] - q, b22 = S[5] - q;
+    double p2 = (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (S[1] * S[1] + S[2] * S[2] + S[4] * S[4])) / 6.0;
+    double p = sqrt(p2);
+    if (p > 0.0) {
+        /* C = B / p, det(C) / 2 = cos(3 phi) */
+        double c00 = b00 / p, c11 = b11 / p, c22 = b22 / p;
+        double c01 = S[1] / p, c02 = S[2] / p, c12 = S[4] / p;
+        double r = 0.5 * (c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02)
+                          + c02 * (c01 * c12 - c11 * c02));
+        if (r > 1.0) r = 1.0;
+        if (r < -1.0) r = -1.0;
+        double phi = acos(r) / 3.0;
+        /* eigenvalues of C: 2 cos(phi + 2 pi k / 3), phi in [0, pi/3]; the most isolated one is the
+         * top one (k = 0) when phi <= pi/6, i.e. r >= 0, else the bottom one (k = 1): one cos only */
+        double mu = r >= 0.0 ? 2.0 * cos(phi) : 2.0 * cos(phi + 2.0943951023931954923);
+        double r0[3] = { c00 - mu, c01, c02 }, r1[3] = { c01, c11 - mu, c12 }, r2[3] = { c02, c12, c22 - mu };
+        double x[3][3];
+        cpose__vec3_cross(r0, r1, x[0]);
+        cpose__vec3_cross(r0, r2, x[1]);
+        cpose__vec3_cross(r1, r2, x[2]);
+        int best = 0;
+        double nb = cpose__vec3_dot(x[0], x[0]);
+        for (int k = 1; k < 3; ++k) {
+            double nk = cpose__vec3_dot(x[k], x[k]);
+            if (nk > nb) { nb = nk; best = k; }
+        }
+        if (nb > 0.0) {
+            double v[3], u[3], t[3];
+            double nv = sqrt(nb);
+            for (int k = 0; k < 3; ++k) v[k] = x[best][k] / nv;
+            /* u: unit vector orthogonal to v (cross v with the axis of its smallest component) */
+            int ax = 0;
+            if (fabs(v[1]) < fabs(v[ax])) ax = 1;
+            if (fabs(v[2]) < fabs(v[ax])) ax = 2;
+            double e[3] = { 0, 0, 0 };
+            e[ax] = 1.0;
+            cpose__vec3_cross(v, e, u);
+            double nu = cpose_vec3_norm(u);
+            for (int k = 0; k < 3; ++k) u[k] /= nu;
+            cpose__vec3_cross(v, u, t);
+            /* Q = [v u t], right-handed by construction */
+            for (int k = 0; k < 3; ++k) {
+                Q[3 * k + 0] = v[k];
+                Q[3 * k + 1] = u[k];
+                Q[3 * k + 2] = t[k];
+            }
+        }
+    }
+}
+
 int cpose_sym3_eig(const double A[9], double w[3], double V[9])
 {
     if (!A || !w) return CPOSE_ERR_INVALID_ARG;
@@ -37,58 +92,7 @@ int cpose_sym3_eig(const double A[9], double w[3], double V[9])
         return CPOSE_OK;
     }
     double S[6] = { A[0] / m, A[3] / m, A[6] / m, A[4] / m, A[7] / m, A[8] / m };
-    double q = (S[0] + S[3] + S[5]) / 3.0;
-    double b00 = S[0] - q, b11 = S[3] - q, b22 = S[5] - q;
-    double p2 = (b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (S[1] * S[1] + S[2] * S[2] + S[4] * S[4])) / 6.0;
-    double p = sqrt(p2);
-    if (p > 0.0) {
-        /* C = B / p, det(C) / 2 = cos(3 phi) */
-        double c00 = b00 / p, c11 = b11 / p, c22 = b22 / p;
-        double c01 = S[1] / p, c02 = S[2] / p, c12 = S[4] / p;
-        double r = 0.5 * (c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02)
-                          + c02 * (c01 * c12 - c11 * c02));
-        if (r > 1.0) r = 1.0;
-        if (r < -1.0) r = -1.0;
-        double phi = acos(r) / 3.0;
-        /* eigenvalues of C: mu_hi >= mu_mid >= mu_lo */
-        double mu_hi = 2.0 * cos(phi);
-        double mu_lo = 2.0 * cos(phi + 2.0943951023931954923);
-        double mu_mid = -mu_hi - mu_lo; /* trace of C is 0 */
-        /* most isolated eigenvalue */
-        double mu = (mu_hi - mu_mid >= mu_mid - mu_lo) ? mu_hi : mu_lo;
-        double r0[3] = { c00 - mu, c01, c02 }, r1[3] = { c01, c11 - mu, c12 }, r2[3] = { c02, c12, c22 - mu };
-        double x[3][3];
-        cpose_vec3_cross(r0, r1, x[0]);
-        cpose_vec3_cross(r0, r2, x[1]);
-        cpose_vec3_cross(r1, r2, x[2]);
-        int best = 0;
-        double nb = cpose_vec3_dot(x[0], x[0]);
-        for (int k = 1; k < 3; ++k) {
-            double nk = cpose_vec3_dot(x[k], x[k]);
-            if (nk > nb) { nb = nk; best = k; }
-        }
-        if (nb > 0.0) {
-            double v[3], u[3], t[3];
-            double nv = sqrt(nb);
-            for (int k = 0; k < 3; ++k) v[k] = x[best][k] / nv;
-            /* u: unit vector orthogonal to v (cross v with the axis of its smallest component) */
-            int ax = 0;
-            if (fabs(v[1]) < fabs(v[ax])) ax = 1;
-            if (fabs(v[2]) < fabs(v[ax])) ax = 2;
-            double e[3] = { 0, 0, 0 };
-            e[ax] = 1.0;
-            cpose_vec3_cross(v, e, u);
-            double nu = cpose_vec3_norm(u);
-            for (int k = 0; k < 3; ++k) u[k] /= nu;
-            cpose_vec3_cross(v, u, t);
-            /* Q = [v u t], right-handed by construction */
-            for (int k = 0; k < 3; ++k) {
-                Q[3 * k + 0] = v[k];
-                Q[3 * k + 1] = u[k];
-                Q[3 * k + 2] = t[k];
-            }
-        }
-    }
+    cpose__sym3_eig_closed_form(S, Q);
     /* D = Q^T S Q */
     {
         double SQ[9];

@@ -69,6 +69,9 @@ static int svd_fallback(const double Rd[81], double F1[9], double F2[9], double 
 {
     double V[81], sv[9];
     int st = cpose_svd_jacobi(Rd, 9, 9, sv, V);
+    /* only reached when the smallest singular values are nearly equal: an SVD that does not converge
+     * there (extreme dynamic range) leaves the null space undetermined */
+    if (st == CPOSE_ERR_NO_CONVERGENCE) return CPOSE_ERR_DEGENERATE;
     if (st < 0) return st;
     for (int i = 0; i < 9; ++i) {
         F1[i] = V[9 * i + 7];

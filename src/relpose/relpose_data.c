@@ -155,6 +155,7 @@ int cpose_relpose_algebraic_error(const double *x1, const double *x2, size_t n, 
         for (int a = 0; a < 3; ++a) r += q[a] * (E[3 * a] * p[0] + E[3 * a + 1] * p[1] + E[3 * a + 2] * p[2]);
         s += r * r;
     }
+    if (!isfinite(s)) return CPOSE_ERR_NONFINITE; /* finite input whose products overflow */
     *eta = s;
     return CPOSE_OK;
 }

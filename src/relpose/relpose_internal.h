@@ -16,7 +16,7 @@
 
 #include <cpose/relpose.h>
 
-/* NULL -> INVALID_ARG, n < nmin -> TOO_FEW_POINTS, NaN/Inf -> NONFINITE, else CPOSE_OK. */
+/* NULL -> INVALID_ARG, n < nmin -> TOO_FEW_POINTS, NaN/Inf -> NONFINITE (in this order), else CPOSE_OK. */
 int cpose__relpose_check_input(const double *x1, const double *x2, size_t n, size_t nmin);
 
 /* C = sum_i a_i a_i^T, full 9 x 9 row-major (both triangles written). */

@@ -239,14 +239,21 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
     cand best;
     best.valid = 0;
     best.eta = HUGE_VAL;
-    /* 2. local optimum from LIN -> EMMG -> polish */
+    /* 2. local optimum from LIN -> EMMG -> polish. LIN's DEGENERATE verdict is the relpose module's
+     * degeneracy check (rank test: a two-dimensional null space of Rd for n >= 8, three-dimensional
+     * for n = 7, as for coincident or collinear points and zero parallax), reused as is, as EMMG
+     * does: there eta has a continuum of minimisers and a certified answer would be arbitrary.
+     * Other LIN failures (e.g. no majority in front) are not degeneracies: the search below copes. */
     if (n == 7) {
         double E7[3][9];
         int m = cpose_essential_7pt(x1, x2, E7);
+        if (m == CPOSE_ERR_DEGENERATE) return res->status = CPOSE_ERR_DEGENERATE;
         for (int j = 0; j < m; ++j) from_essential(&best, Rd, E7[j], &iters);
     } else {
         double E8[9];
-        if (cpose_essential_8pt(x1, x2, n, E8) >= 0) from_essential(&best, Rd, E8, &iters);
+        int m = cpose__essential_8pt_sqrt(Rd, E8);
+        if (m == CPOSE_ERR_DEGENERATE) return res->status = CPOSE_ERR_DEGENERATE;
+        if (m >= 0) from_essential(&best, Rd, E8, &iters);
     }
     if (!best.valid) search(&best, Rd, &iters);
     if (!best.valid) return res->status = CPOSE_ERR_DEGENERATE;
@@ -301,6 +308,7 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
     /* Four-fold ambiguity by cheirality (the paper's in-front rule after eq. 36). */
     cpose_pose pose;
     int cnt = cpose__relpose_cheirality(best.R, best.t, x1, x2, n, &pose);
+    if (cnt == CPOSE_ERR_DEGENERATE) return res->status = cnt; /* every point without parallax (as EMMG) */
     if (cnt < 0) {
         for (int i = 0; i < 9; ++i) pose.R[i] = best.R[i];
         for (int i = 0; i < 3; ++i) pose.t[i] = best.t[i];

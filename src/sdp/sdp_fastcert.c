@@ -18,7 +18,8 @@
 #include "sdp/sdp_internal.h"
 
 enum { NV = 465, M = 5, NU = 28 };
-static const double kDelta = 1e-4; /* margin of W; units of S (the scaled problem has min 1) */
+static const double kDelta = 1e-4;   /* margin of W; units of S (the scaled problem has min 1) */
+static const double kDeltaDR = 1e-4; /* Douglas-Rachford (1e-3, 1e-6 tried: no better) */
 
 static void pack(const double G[900], double v[NV])
 {
@@ -102,7 +103,7 @@ static void reflect2(double A[900], const double v[30], double beta)
 
 /* Y = U max(U^T G U, delta) U^T: W = (Q^T G Q)[2:, 2:], one 28 x 28 eigendecomposition, eigenvalues
  * below delta raised to delta (a low-rank correction), back-transformed by the reflections. */
-static int project_cone(const hh_pair *h, const double G[900], double Y[900])
+static int project_cone(const hh_pair *h, const double G[900], double delta, double Y[900])
 {
     double A[900], W[NU * NU], w[NU], V[NU * NU];
     for (int i = 0; i < 900; ++i) A[i] = G[i];
@@ -115,8 +116,8 @@ static int project_cone(const hh_pair *h, const double G[900], double Y[900])
     for (int i = 0; i < 900; ++i) Y[i] = 0.0;
     for (int a = 0; a < NU; ++a)
         for (int b = 0; b < NU; ++b) Y[30 * (a + 2) + b + 2] = W[NU * a + b];
-    for (int c = 0; c < NU && w[c] < kDelta; ++c) { /* ascending: the clipped ones come first */
-        double d = kDelta - w[c];
+    for (int c = 0; c < NU && w[c] < delta; ++c) { /* ascending: the clipped ones come first */
+        double d = delta - w[c];
         for (int a = 0; a < NU; ++a) {
             double va = d * V[NU * a + c];
             for (int b = 0; b < NU; ++b) Y[30 * (a + 2) + b + 2] += va * V[NU * b + c];
@@ -212,7 +213,7 @@ int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double 
     double best_f = HUGE_VAL;
     for (int it = 0; it < max_it; ++it) {
         for (int i = 0; i < 900; ++i) G[i] = B0[i] + Q[i];
-        int st = project_cone(&U, G, Y);
+        int st = project_cone(&U, G, douglas_rachford ? kDeltaDR : kDelta, Y);
         if (st < 0) return st;
         for (int i = 0; i < 900; ++i) Qn[i] = Y[i] - B0[i];                 /* Pi_K(x) - B0 */
         if (douglas_rachford)

@@ -922,7 +922,7 @@ START_TEST(test_bad_input_table)
     if (path && *path) {
         FILE *f = fopen(path, "w");
         if (f) {
-            fprintf(f, "<!-- produced by tests/c/test_bad_input.c (CPOSE_BAD_INPUT_TABLE=%s) -->\n", path);
+            fprintf(f, "<!-- produced by tests/c/test_bad_input.c: CPOSE_BAD_INPUT_TABLE=<this file> build/tests/test_bad_input -->\n");
             print_table(f);
             fclose(f);
         }

@@ -143,6 +143,78 @@ START_TEST(test_algebraic_error_overflow)
 }
 END_TEST
 
+/* gP3P (Plücker) on finite data with moments up to 2.6e40 and directions down to 1e-309 (fuzz_gp3p,
+ * entry gp3p): returned CPOSE_ERR_NO_CONVERGENCE, not documented in gp3p.h (INVALID_ARG, NONFINITE,
+ * DEGENERATE). */
+START_TEST(test_gp3p_no_convergence_status)
+{
+    const double pw[9] = {1.1576286962660205, -0.688507080078125, -52,
+                          1.0297286228395607e-267, 3.5751381806148664e-57, -2.8998989288783497e-204,
+                          -0.982940673828125, -1.6502718473409861, -1e-300};
+    const double d[9] = {8.1277137244606129e-309, 9.7627212357831812e-309, -0.67340087890625,
+                         5.3787595652865774e-249, 1.7814196552505783e-308, -85,
+                         0.15539425881673663, 1.5503068970254389e-308, 2.6422086335047525e-260};
+    const double m[9] = {5.9798683873836648e-290, -0.39347123801594897, -5.7044030255609328e-309,
+                         9.8122690910698485e-309, 4.6047766118168324e-127, 0,
+                         -1.8495460434533268e-259, -2.6422086335047528e+40, 1.0877598272202254};
+    static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, 0};
+    cpose_pose P[8];
+    int r = cpose_gp3p(pw, d, m, P);
+    ck_assert_msg(documented(r, ok), "cpose_gp3p returned undocumented status %d (%s)", r, cpose_status_str(r));
+    for (int q = 0; q < r; ++q) ck_assert(rot_err(P[q].R) <= 1e-9);
+}
+END_TEST
+
+/* gP3P rays, octic root finder, three nearly collinear world points far from the origin (fuzz_gp3p,
+ * entries gp3p_rays_octic and gp3p_rays_front_octic): returned CPOSE_ERR_BUFFER_TOO_SMALL, which
+ * gp3p.h does not document (more candidate roots than the 8 output slots). */
+START_TEST(test_gp3p_octic_buffer_status)
+{
+    const double pw[9] = {3053452016.537282, -1526726734.5639775, -1526725141.0052483,
+                          2097151.1102591222, -1048576.0539587757, -1048574.9594816266,
+                          2097154.3506624908, -1048579.3853905115, -1048574.4976812899};
+    const double d[9] = {6641995.8724153442, -422485.43386460724, 12478399.842236085,
+                         4308429.0216714833, -274044.49098581931, 8094289.9238644466,
+                         3808625.1213004622, -242254.48711097174, 7155299.9173997343};
+    const double o[9] = {-0.91627536954858668, -0.34156047853642968, -0.41015162786276566,
+                         -1.0099738951283004, 1.4484188302855538, 2.3964949818611121,
+                         1.3937782406094976, -0.14019195871569351, 0.72647315042314198};
+    static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, 0};
+    const unsigned flags[2] = {CPOSE_GP3P_OCTIC, CPOSE_GP3P_OCTIC | CPOSE_FRONT_ONLY};
+    for (int f = 0; f < 2; ++f) {
+        cpose_pose P[8];
+        int r = cpose_gp3p_rays(pw, o, d, flags[f], P);
+        ck_assert_msg(documented(r, ok), "flags %u: undocumented status %d (%s)", flags[f], r, cpose_status_str(r));
+    }
+}
+END_TEST
+
+/* P3P with one world point at 2e80 (fuzz_gp3p, entry p3p): a returned pose puts point 0 off its
+ * bearing by 18% of the scene scale. */
+START_TEST(test_p3p_huge_point)
+{
+    const double pw[9] = {255.83962672920023, 9.9999999999999997e-155, 3968.0678964789422,
+                          255.25014273983342, -126.61110760411191, 3967.6302511749163,
+                          -2.0922094702622636e+80, 1.0423772826768637e+80, 1.0462052417729719e+80};
+    const double b[9] = {-7.5365868476706837, 311.63264905445124, 1529.8607775931409,
+                         -4.2880913494395241, 255.14233754297211, 1257.7966821886528,
+                         -3.1544377744846668, 138.68272442396767, 680.15821822972953};
+    static const int ok[] = {CPOSE_ERR_DEGENERATE, CPOSE_ERR_NONFINITE, 0};
+    cpose_pose P[4];
+    int r = cpose_p3p(pw, b, P);
+    ck_assert_msg(documented(r, ok), "p3p returned undocumented %d", r);
+    for (int q = 0; q < r; ++q)
+        for (int i = 0; i < 3; ++i) {
+            double pc[3], c[3];
+            cpose_mat3_vec(P[q].R, pw + 3 * i, pc);
+            for (int k = 0; k < 3; ++k) pc[k] += P[q].t[k];
+            cpose_vec3_cross(pc, b + 3 * i, c);
+            double s = cpose_vec3_norm(c) / (cpose_vec3_norm(pc) * cpose_vec3_norm(b + 3 * i));
+            ck_assert_msg(s <= 1e-6, "pose %d: point %d off its bearing (sin = %.3e)", q, i, s);
+        }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fuzz_regressions");
@@ -150,6 +222,9 @@ int main(void)
     tcase_add_test(tc, test_p3p_far_point);
     tcase_add_test(tc, test_8pt_outlier_status);
     tcase_add_test(tc, test_algebraic_error_overflow);
+    tcase_add_test(tc, test_gp3p_no_convergence_status);
+    tcase_add_test(tc, test_gp3p_octic_buffer_status);
+    tcase_add_test(tc, test_p3p_huge_point);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

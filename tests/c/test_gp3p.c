@@ -3,6 +3,7 @@
  * (cube of side 500, random lines through random points, random rigid motion), the central case,
  * a plane through the origin and degenerate inputs. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "testutil.h"
@@ -14,15 +15,6 @@ typedef struct {
     double R[9], t[3];
 } inst;
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 /* Paper protocol: camera-frame points in the cube [-250, 250]^3, random unit directions, the line's
  * reference point x = p - u d (u in [0, 100], so the point lies ahead), random R and t. Central: x = 0. */
 static void make_instance(tu_rng *g, int central, inst *I)
@@ -33,14 +25,14 @@ static void make_instance(tu_rng *g, int central, inst *I)
         double pc[3], *d = I->d + 3 * i, *x = I->x + 3 * i;
         for (int k = 0; k < 3; ++k) pc[k] = tu_range(g, -250, 250);
         if (central) {
-            double n = sqrt(dot(pc, pc));
+            double n = sqrt(cpose_vec3_dot(pc, pc));
             for (int k = 0; k < 3; ++k) { d[k] = pc[k] / n; x[k] = 0.0; }
         } else {
             tu_unit3(g, d);
             double u = tu_range(g, 0, 100);
             for (int k = 0; k < 3; ++k) x[k] = pc[k] - u * d[k];
         }
-        cross(x, d, I->m + 3 * i);
+        cpose_vec3_cross(x, d, I->m + 3 * i);
         if (central) I->m[3 * i] = I->m[3 * i + 1] = I->m[3 * i + 2] = 0.0;
         for (int k = 0; k < 3; ++k) { /* p_w = R^T (p_c - t) */
             double s = 0.0;
@@ -58,27 +50,26 @@ static double pose_incidence(const inst *I, const cpose_pose *P)
         double pc[3], r[3];
         for (int k = 0; k < 3; ++k)
             pc[k] = P->R[3 * k] * I->pw[3 * i] + P->R[3 * k + 1] * I->pw[3 * i + 1] + P->R[3 * k + 2] * I->pw[3 * i + 2] + P->t[k];
-        cross(I->d + 3 * i, pc, r);
+        cpose_vec3_cross(I->d + 3 * i, pc, r);
         for (int k = 0; k < 3; ++k) r[k] += I->m[3 * i + k];
-        double e = sqrt(dot(r, r)) / (sqrt(dot(I->d + 3 * i, I->d + 3 * i)) * (500.0 + sqrt(dot(pc, pc))));
+        double e = sqrt(cpose_vec3_dot(r, r)) / (sqrt(cpose_vec3_dot(I->d + 3 * i, I->d + 3 * i)) * (500.0 + sqrt(cpose_vec3_dot(pc, pc))));
         if (e > worst) worst = e;
     }
     return worst;
 }
 
-/* Smallest max(rotation angle, |dt| / 500) over the returned poses. */
-static double best_error(const inst *I, const cpose_pose *P, int n)
+/* Smallest max(rotation angle, max |dt_k| / scale) over the returned poses against (R, t). */
+static double best_error_rt(const double R[9], const double t[3], const cpose_pose *P, int n, double scale)
 {
     double best = INFINITY;
     for (int s = 0; s < n; ++s) {
-        double e = cpose_rotation_angle(P[s].R, I->R);
-        double dt = 0.0;
-        for (int k = 0; k < 3; ++k) dt = fmax(dt, fabs(P[s].t[k] - I->t[k]));
-        e = fmax(e, dt / 500.0);
+        double e = fmax(cpose_rotation_angle(P[s].R, R), tu_max_abs_diff(P[s].t, t, 3) / scale);
         if (e < best) best = e;
     }
     return best;
 }
+
+static double best_error(const inst *I, const cpose_pose *P, int n) { return best_error_rt(I->R, I->t, P, n, 500.0); }
 
 /* Ground-truth homography in the normalised frames of f: H = R' + t' n^T (plane n^T p' = 1). */
 static void true_homography(const inst *I, const cpose__gp3p_frame *f, double H[9])
@@ -126,12 +117,12 @@ START_TEST(test_nullspace)
                     for (int k = 0; k < 3; ++k)
                         Hp[k] = F[use_svd][l][3 * k] * f.p[3 * i] + F[use_svd][l][3 * k + 1] * f.p[3 * i + 1] +
                                 F[use_svd][l][3 * k + 2] * f.p[3 * i + 2];
-                    cross(f.d + 3 * i, Hp, r);
+                    cpose_vec3_cross(f.d + 3 * i, Hp, r);
                     if (l == 3)
                         for (int k = 0; k < 3; ++k) r[k] += f.m[3 * i + k];
-                    double sc = 1.0 + sqrt(dot(Hp, Hp));
-                    tu_worst_update(&wn, sqrt(dot(r, r)) / sc);
-                    ck_assert_double_le(sqrt(dot(r, r)) / sc, 1e-13);
+                    double sc = 1.0 + sqrt(cpose_vec3_dot(Hp, Hp));
+                    tu_worst_update(&wn, sqrt(cpose_vec3_dot(r, r)) / sc);
+                    ck_assert_double_le(sqrt(cpose_vec3_dot(r, r)) / sc, 1e-13);
                 }
             /* F1..F3 orthonormal, F4 orthogonal to them (minimum-norm particular solution) */
             for (int a = 0; a < 4; ++a)
@@ -175,7 +166,7 @@ START_TEST(test_nullspace_fast_contract)
         for (int e = 0; e < 9; ++e) { p[e] = tu_normal(&g); d[e] = tu_normal(&g); }
         for (int i = 0; i < 3; ++i) { /* w_i = d_i x y_i is orthogonal to d_i (a Plücker moment, negated) */
             double y[3] = { tu_normal(&g), tu_normal(&g), tu_normal(&g) };
-            cross(d + 3 * i, y, w + 3 * i);
+            cpose_vec3_cross(d + 3 * i, y, w + 3 * i);
         }
         for (int i = 0; i < 3; ++i) {
             double D[9];
@@ -228,7 +219,7 @@ START_TEST(test_quadric_coeffs)
                 double q[3], Hq[3];
                 for (int r = 0; r < 3; ++r) q[r] = f.p[3 * pr[j][0] + r] - f.p[3 * pr[j][1] + r];
                 for (int r = 0; r < 3; ++r) Hq[r] = H[3 * r] * q[0] + H[3 * r + 1] * q[1] + H[3 * r + 2] * q[2];
-                double direct = (dot(Hq, Hq) - dot(q, q)) / dot(q, q);
+                double direct = (cpose_vec3_dot(Hq, Hq) - cpose_vec3_dot(q, q)) / cpose_vec3_dot(q, q);
                 const double mono[10] = { a * a, b * b, c * c, a * b, a * c, b * c, a, b, c, 1 };
                 double val = 0.0, sc = 0.0;
                 for (int i = 0; i < 10; ++i) { val += k[j][i] * mono[i]; sc += fabs(k[j][i] * mono[i]); }
@@ -407,6 +398,7 @@ START_TEST(test_decomposition)
     tu_rng g;
     tu_seed(&g, 606);
     tu_worst w = { "known-plane decomposition of the true H", 0, 0 };
+    tu_worst wm = { "Ma decomposition vs known-plane pose, true H", 0, 0 };
     for (int trial = 0; trial < 300; ++trial) {
         inst I;
         make_instance(&g, 0, &I);
@@ -426,17 +418,24 @@ START_TEST(test_decomposition)
         }
         tu_worst_update(&w, e);
         ck_assert_double_le(e, 1e-12);
+        /* the paper's step 4 (Ma et al.'s decomposition + the known plane) gives the same pose */
+        cpose_pose Q;
+        ck_assert_int_eq(cpose__gp3p_pose_ma(H, f.n, &Q), 1);
+        double eq = fmax(cpose_rotation_angle(Q.R, P.R), tu_max_abs_diff(Q.t, P.t, 3) / (1.0 + tu_norm(P.t, 3)));
+        tu_worst_update(&wm, eq);
+        ck_assert_double_le(eq, 1e-12);
         /* the normalised points map onto the lines */
         for (int i = 0; i < 3; ++i) {
             double pc[3], r[3];
             for (int k = 0; k < 3; ++k)
                 pc[k] = P.R[3 * k] * f.p[3 * i] + P.R[3 * k + 1] * f.p[3 * i + 1] + P.R[3 * k + 2] * f.p[3 * i + 2] + P.t[k];
-            cross(f.d + 3 * i, pc, r);
+            cpose_vec3_cross(f.d + 3 * i, pc, r);
             for (int k = 0; k < 3; ++k) r[k] += f.m[3 * i + k];
-            ck_assert_double_le(sqrt(dot(r, r)), 1e-11 * (1.0 + sqrt(dot(pc, pc))));
+            ck_assert_double_le(sqrt(cpose_vec3_dot(r, r)), 1e-11 * (1.0 + sqrt(cpose_vec3_dot(pc, pc))));
         }
     }
     tu_worst_report(&w);
+    tu_worst_report(&wm);
 }
 END_TEST
 
@@ -478,24 +477,40 @@ static void run_protocol(uint64_t seed, int trials, int central, unsigned opts, 
 
 START_TEST(test_full_random) { run_protocol(707, 3000, 0, 0u, 1, 1e-13); }
 END_TEST
-START_TEST(test_full_random_svd_nullspace) { run_protocol(708, 1000, 0, CPOSE__GP3P_SVD_NULLSPACE, 1, 1e-13); }
+START_TEST(test_full_random_pep14) { run_protocol(711, 2000, 0, CPOSE_GP3P_PEP14, 1, 1e-13); }
+END_TEST
+START_TEST(test_full_random_svd_nullspace)
+{
+    run_protocol(708, 1000, 0, CPOSE_GP3P_PEP14 | CPOSE__GP3P_SVD_NULLSPACE, 1, 1e-13);
+}
 END_TEST
 START_TEST(test_central) { run_protocol(709, 2000, 1, 0u, 1, 1e-13); }
+END_TEST
+START_TEST(test_central_pep14) { run_protocol(712, 1000, 1, CPOSE_GP3P_PEP14, 1, 1e-13); }
 END_TEST
 START_TEST(test_full_random_pep14_full) { run_protocol(710, 1000, 0, CPOSE__GP3P_PEP14_FULL, 1, 1e-13); }
 END_TEST
 
-/* explicit PEP14 flag equals the default; the octic path solves the same instances */
+/* The default is the OCTIC path (bitwise); the PEP14 path (eigenproblem + Ma decomposition) returns the
+ * same solution set on every instance, and both contain the ground truth. */
 START_TEST(test_methods)
 {
     tu_rng g;
     tu_seed(&g, 808);
-    int fail_oct = 0;
-    for (int trial = 0; trial < 500; ++trial) {
+    int fail_oct = 0, fail_pep = 0, trials = 1500;
+    for (int trial = 0; trial < trials; ++trial) {
         inst I;
         make_instance(&g, trial % 3 == 0, &I);
-        cpose_pose P0[8], P1[8], P2[8];
+        cpose_pose P0[8], P1[8], P2[8], P3[8];
         int n0 = cpose_gp3p(I.pw, I.d, I.m, P0);
+        int n2 = cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_OCTIC, P2);
+        int n3 = cpose_gp3p_rays(I.pw, I.x, I.d, 0u, P3); /* rays, no flag: the same default */
+        ck_assert_int_ge(n0, 0);
+        ck_assert_int_eq(n0, n2);
+        ck_assert_int_eq(n0, n3);
+        /* m = x × d computed alike here and in cpose_gp3p_rays: bitwise the same solve */
+        ck_assert(n0 == 0 || memcmp(P0, P2, (size_t)n0 * sizeof P0[0]) == 0);
+        ck_assert(n0 == 0 || memcmp(P0, P3, (size_t)n0 * sizeof P0[0]) == 0);
         int n1 = cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_PEP14, P1);
         ck_assert_int_eq(n0, n1);
         for (int s = 0; s < n0; ++s) {
@@ -504,12 +519,121 @@ START_TEST(test_methods)
                 found = tu_max_abs_diff(P0[s].R, P1[s2].R, 9) < 1e-9 && tu_max_abs_diff(P0[s].t, P1[s2].t, 3) < 1e-6;
             ck_assert(found);
         }
-        int n2 = cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_OCTIC, P2);
-        if (n2 == CPOSE_ERR_NOT_SUPPORTED) continue;
-        ck_assert_int_ge(n2, 0);
-        if (best_error(&I, P2, n2) > 1e-6) ++fail_oct;
+        if (best_error(&I, P0, n0) > 1e-6) ++fail_oct;
+        if (best_error(&I, P1, n1) > 1e-6) ++fail_pep;
     }
     ck_assert_int_le(fail_oct, 1);
+    ck_assert_int_le(fail_pep, 1);
+}
+END_TEST
+
+/* CPOSE_GP3P_POLISH on the default route: the same solution set, every pose polished to rounding
+ * (incidences as the PEP14 route's, far below the unpolished worst case). */
+START_TEST(test_polish_flag)
+{
+    tu_rng g;
+    tu_seed(&g, 4242);
+    tu_worst w0 = { "default route, max incidence (relative)", 0, 0 };
+    tu_worst w1 = { "default route + CPOSE_GP3P_POLISH, max incidence", 0, 0 };
+    for (int trial = 0; trial < 1000; ++trial) {
+        inst I;
+        make_instance(&g, trial % 4 == 0, &I);
+        cpose_pose P0[8], P1[8];
+        int n0 = cpose_gp3p_rays(I.pw, I.x, I.d, 0u, P0);
+        int n1 = cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_POLISH, P1);
+        ck_assert_int_ge(n0, 0);
+        ck_assert_int_eq(n0, n1);
+        for (int s = 0; s < n0; ++s) {
+            tu_worst_update(&w0, pose_incidence(&I, &P0[s]));
+            tu_worst_update(&w1, pose_incidence(&I, &P1[s]));
+            ck_assert(tu_max_abs_diff(P0[s].R, P1[s].R, 9) < 1e-9);
+        }
+    }
+    tu_worst_report(&w0);
+    tu_worst_report(&w1);
+    ck_assert(w1.worst <= 1e-14);
+    ck_assert(w1.worst <= w0.worst);
+    cpose_pose P[8];
+    inst I;
+    make_instance(&g, 0, &I);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, I.d, 16u, P), CPOSE_ERR_INVALID_ARG); /* unknown bit */
+}
+END_TEST
+
+/* Step 4 of the paper (cpose__gp3p_pose_ma): H = R + t n^T with the known plane n^T p = 1, for t of
+ * every size and direction, including the regimes where Ma et al.'s decomposition is ill-conditioned:
+ * t -> 0 (sigma1 = sigma3, H a rotation) and t along n (sigma1 = 1 or sigma3 = 1, u1 = u2). The
+ * selection by the normal must pick the true pose, and -H the pose R Rot(n, pi), t'' = -t - 2 R n
+ * (the other sign of H, a different valid pose on the same plane). Errors are printed per regime. */
+START_TEST(test_pose_ma)
+{
+    tu_rng g;
+    tu_seed(&g, 1601);
+    static const double mags[6] = { 3.0, 1.0, 1e-3, 1e-6, 1e-9, 0.0 };
+    static const char *const dname[3] = { "random", "along n", "in the plane" };
+    for (int mi = 0; mi < 6; ++mi)
+        for (int dir = 0; dir < 3; ++dir) { /* t random, along +-n, orthogonal to n */
+            char nm[2][64];
+            snprintf(nm[0], sizeof nm[0], "Ma step 4, H, |t| = %g, t %s", mags[mi], dname[dir]);
+            snprintf(nm[1], sizeof nm[1], "Ma step 4, -H, |t| = %g, t %s", mags[mi], dname[dir]);
+            tu_worst w = { nm[0], 0, 0 }, wm = { nm[1], 0, 0 };
+            for (int trial = 0; trial < 200; ++trial) {
+                double R[9], n[3], t[3], H[9], Hm[9];
+                tu_rotation(&g, R);
+                tu_unit3(&g, n);
+                tu_unit3(&g, t);
+                if (dir == 1) {
+                    double sg = trial % 2 ? -1.0 : 1.0;
+                    for (int k = 0; k < 3; ++k) t[k] = sg * n[k];
+                } else if (dir == 2) {
+                    double c = cpose_vec3_dot(t, n), nt;
+                    for (int k = 0; k < 3; ++k) t[k] -= c * n[k];
+                    nt = cpose_vec3_norm(t);
+                    for (int k = 0; k < 3; ++k) t[k] /= nt;
+                }
+                for (int k = 0; k < 3; ++k) t[k] *= mags[mi];
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c) {
+                        H[3 * r + c] = R[3 * r + c] + t[r] * n[c];
+                        Hm[3 * r + c] = -H[3 * r + c];
+                    }
+                cpose_pose P, Q;
+                ck_assert_int_eq(cpose__gp3p_pose_ma(H, n, &P), 1);
+                double e = fmax(cpose_rotation_angle(P.R, R), tu_max_abs_diff(P.t, t, 3) / (1.0 + mags[mi]));
+                tu_worst_update(&w, e);
+                /* to rounding in every regime, also where the two solutions meet (t along n) and for
+                 * H a rotation to rounding (measured worst 4e-14, at |t| = 1e-6 along n) */
+                ck_assert_double_le(e, 1e-13);
+                /* -H: R Rot(n, pi) = R (2 n n^T - I), t'' = -t - 2 R n */
+                int nq = cpose__gp3p_pose_ma(Hm, n, &Q);
+                if (mi == 5) { /* -R: the mirror configuration, a 2-parameter family */
+                    ck_assert_int_eq(nq, CPOSE_ERR_DEGENERATE);
+                    continue;
+                }
+                ck_assert_int_eq(nq, 1);
+                double Rr[9], Rn[3], tq[3];
+                for (int r = 0; r < 3; ++r) {
+                    Rn[r] = R[3 * r] * n[0] + R[3 * r + 1] * n[1] + R[3 * r + 2] * n[2];
+                    tq[r] = -t[r] - 2.0 * Rn[r];
+                }
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c) Rr[3 * r + c] = 2.0 * Rn[r] * n[c] - R[3 * r + c];
+                double eq = fmax(cpose_rotation_angle(Q.R, Rr), tu_max_abs_diff(Q.t, tq, 3) / (3.0 + mags[mi]));
+                tu_worst_update(&wm, eq);
+                /* -H is -(nearly a rotation) for tiny t, the mirror configuration where the
+                 * decomposition is determined only to ~ eps / |t| (measured: 4e-12 at |t| = 1e-3, 8e-8 at
+                 * 1e-6, 8e-6 at 1e-9); the direct known-plane route has no such loss */
+                ck_assert_double_le(eq, fmax(1e-12, 2e-13 / mags[mi]));
+            }
+            tu_worst_report(&w);
+            if (mi < 5) tu_worst_report(&wm);
+        }
+    cpose_pose P;
+    const double n0[3] = { 0, 0, 1 }, I3[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    ck_assert_int_eq(cpose__gp3p_pose_ma(NULL, n0, &P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose__gp3p_pose_ma(I3, NULL, &P), CPOSE_ERR_INVALID_ARG);
+    const double Z[9] = { 0 };
+    ck_assert_int_lt(cpose__gp3p_pose_ma(Z, n0, &P), 0);
 }
 END_TEST
 
@@ -537,7 +661,7 @@ START_TEST(test_rays_front_only)
                 for (int k = 0; k < 3; ++k)
                     v[k] = P[s].R[3 * k] * I.pw[3 * i] + P[s].R[3 * k + 1] * I.pw[3 * i + 1] + P[s].R[3 * k + 2] * I.pw[3 * i + 2] +
                            P[s].t[k] - I.x[3 * i + k];
-                ck_assert_double_gt(dot(v, I.d + 3 * i), 0.0);
+                ck_assert_double_gt(cpose_vec3_dot(v, I.d + 3 * i), 0.0);
             }
         if (best_error(&I, P, n) > 1e-6) ++fails;
         if (trial % 2) ck_assert_int_le(n, 4); /* central: one of each +-H pair */
@@ -575,15 +699,43 @@ START_TEST(test_plane_through_origin_and_scale)
             for (int k = 0; k < 3; ++k) J.t[k] *= sc;
             n = cpose_gp3p(J.pw, J.d, J.m, P);
             ck_assert_int_ge(n, 1);
-            double best = INFINITY;
-            for (int s = 0; s < n; ++s) {
-                double e = cpose_rotation_angle(P[s].R, J.R);
-                for (int k = 0; k < 3; ++k) e = fmax(e, fabs(P[s].t[k] - J.t[k]) / (500.0 * sc));
-                best = fmin(best, e);
-            }
-            ck_assert_double_le(best, 1e-9);
+            ck_assert_double_le(best_error_rt(J.R, J.t, P, n, 500.0 * sc), 1e-9);
         }
     }
+}
+END_TEST
+
+/* nearly collinear points (1e-4 of the spread off a line): the quadrics are nearly dependent, the
+ * algebraic pose loses digits and the pose Gauss-Newton step must restore the incidences */
+START_TEST(test_nearly_collinear)
+{
+    tu_rng g;
+    tu_seed(&g, 1405);
+    int found = 0, trials = 300;
+    for (int trial = 0; trial < trials; ++trial) {
+        inst I;
+        make_instance(&g, 0, &I);
+        /* rebuild camera points: p3 = p1 + 0.37 (p2 - p1) + 1e-4 * 500 * noise */
+        double pc[9];
+        for (int i = 0; i < 3; ++i)
+            for (int k = 0; k < 3; ++k)
+                pc[3 * i + k] = I.R[3 * k] * I.pw[3 * i] + I.R[3 * k + 1] * I.pw[3 * i + 1] + I.R[3 * k + 2] * I.pw[3 * i + 2] + I.t[k];
+        for (int k = 0; k < 3; ++k) pc[6 + k] = pc[k] + 0.37 * (pc[3 + k] - pc[k]) + 0.05 * tu_normal(&g);
+        double u = tu_range(&g, 0, 100);
+        for (int k = 0; k < 3; ++k) I.x[6 + k] = pc[6 + k] - u * I.d[6 + k];
+        cpose_vec3_cross(I.x + 6, I.d + 6, I.m + 6);
+        for (int k = 0; k < 3; ++k) {
+            double s = 0.0;
+            for (int j = 0; j < 3; ++j) s += I.R[3 * j + k] * (pc[6 + j] - I.t[j]);
+            I.pw[6 + k] = s;
+        }
+        cpose_pose P[8];
+        int n = cpose_gp3p(I.pw, I.d, I.m, P);
+        ck_assert_int_ge(n, 0);
+        for (int s = 0; s < n; ++s) ck_assert_double_le(pose_incidence(&I, &P[s]), 1e-9);
+        if (best_error(&I, P, n) <= 1e-6) ++found;
+    }
+    ck_assert_int_ge(found, trials - 1);
 }
 END_TEST
 
@@ -598,19 +750,64 @@ START_TEST(test_far_camera_origin)
         const double sh[3] = { 1e5, -2e5, 3e5 };
         for (int i = 0; i < 3; ++i) { /* camera coordinates shifted by sh: x += sh, t += sh */
             for (int k = 0; k < 3; ++k) I.x[3 * i + k] += sh[k];
-            cross(I.x + 3 * i, I.d + 3 * i, I.m + 3 * i);
+            cpose_vec3_cross(I.x + 3 * i, I.d + 3 * i, I.m + 3 * i);
         }
         for (int k = 0; k < 3; ++k) I.t[k] += sh[k];
         cpose_pose P[8];
         int n = cpose_gp3p(I.pw, I.d, I.m, P);
         ck_assert_int_ge(n, 1);
-        double best = INFINITY;
-        for (int s = 0; s < n; ++s) {
-            double e = cpose_rotation_angle(P[s].R, I.R);
-            for (int k = 0; k < 3; ++k) e = fmax(e, fabs(P[s].t[k] - I.t[k]) / 5e5);
-            best = fmin(best, e);
+        ck_assert_double_le(best_error_rt(I.R, I.t, P, n, 5e5), 1e-9);
+    }
+}
+END_TEST
+
+/* Far points (rig of size 50, points at depth 5000 with spread 500): the pose polish triggered by the
+ * depth keeps the rotation at rounding level (median 1.7e-15 measured; 3.0e-14 without the depth rule). */
+START_TEST(test_far_points)
+{
+    tu_rng g;
+    tu_seed(&g, 1701);
+    enum { NT = 400 };
+    static double err[2][NT];
+    int fails[2] = { 0, 0 };
+    const unsigned opts[2] = { 0u, CPOSE_GP3P_PEP14 };
+    for (int trial = 0; trial < NT; ++trial) {
+        inst I;
+        tu_rotation(&g, I.R);
+        for (int k = 0; k < 3; ++k) I.t[k] = tu_range(&g, -250, 250);
+        for (int i = 0; i < 3; ++i) {
+            double pc[3], *o = I.x + 3 * i, *d = I.d + 3 * i;
+            for (int k = 0; k < 3; ++k) {
+                pc[k] = tu_range(&g, -250, 250) + (k == 2 ? 5000.0 : 0.0);
+                o[k] = tu_range(&g, -25, 25);
+                d[k] = pc[k] - o[k];
+            }
+            double nd = cpose_vec3_norm(d);
+            for (int k = 0; k < 3; ++k) d[k] /= nd;
+            cpose_vec3_cross(o, d, I.m + 3 * i);
+            for (int k = 0; k < 3; ++k)
+                I.pw[3 * i + k] = I.R[k] * (pc[0] - I.t[0]) + I.R[3 + k] * (pc[1] - I.t[1]) + I.R[6 + k] * (pc[2] - I.t[2]);
         }
-        ck_assert_double_le(best, 1e-9);
+        for (int mth = 0; mth < 2; ++mth) {
+            cpose_pose P[8];
+            int n = cpose__gp3p_ex(I.pw, I.d, I.m, NULL, opts[mth], P);
+            ck_assert_int_ge(n, 0);
+            double best = best_error_rt(I.R, I.t, P, n, 5000.0);
+            if (!(best <= 1e-6)) ++fails[mth];
+            err[mth][trial] = best;
+        }
+    }
+    for (int mth = 0; mth < 2; ++mth) {
+        for (int i = 1; i < NT; ++i)
+            for (int j = i; j > 0 && err[mth][j] < err[mth][j - 1]; --j) {
+                double t = err[mth][j];
+                err[mth][j] = err[mth][j - 1];
+                err[mth][j - 1] = t;
+            }
+        printf("far points (depth 5000), %s: median error %.3g, %d / %d failures\n", mth ? "PEP14" : "default",
+               err[mth][NT / 2], fails[mth], NT);
+        ck_assert_int_le(fails[mth], 2);
+        ck_assert_double_le(err[mth][NT / 2], 6e-15);
     }
 }
 END_TEST
@@ -658,6 +855,22 @@ START_TEST(test_degenerate_inputs)
     ck_assert_int_eq(cpose_gp3p(I.pw, I.d, I.m, NULL), CPOSE_ERR_INVALID_ARG);
     ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, I.d, 64u, P), CPOSE_ERR_INVALID_ARG);
     ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC, P), CPOSE_ERR_INVALID_ARG);
+    /* internal options: contradictory pairs, and internal bits are not accepted by the public call */
+    ck_assert_int_eq(cpose__gp3p_ex(I.pw, I.d, I.m, NULL, CPOSE__GP3P_POSE_DIRECT | CPOSE__GP3P_POSE_MA, P),
+                     CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose__gp3p_ex(I.pw, I.d, I.m, NULL, CPOSE__GP3P_NO_POLISH | CPOSE__GP3P_ALWAYS_POLISH, P),
+                     CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose__gp3p_ex(I.pw, I.d, I.m, NULL, CPOSE__GP3P_PEP14_FULL | CPOSE_GP3P_OCTIC, P),
+                     CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, I.d, CPOSE__GP3P_POSE_MA, P), CPOSE_ERR_INVALID_ARG);
+    /* every valid combination of the step-4 options still finds the ground truth */
+    const unsigned combos[4] = { CPOSE__GP3P_POSE_MA, CPOSE__GP3P_POSE_MA | CPOSE__GP3P_NO_POLISH,
+                                 CPOSE_GP3P_PEP14 | CPOSE__GP3P_POSE_DIRECT, CPOSE_GP3P_PEP14 | CPOSE__GP3P_NO_POLISH };
+    for (int c = 0; c < 4; ++c) {
+        int n = cpose__gp3p_ex(I.pw, I.d, I.m, NULL, combos[c], P);
+        ck_assert_int_ge(n, 1);
+        ck_assert_double_le(best_error(&I, P, n), 1e-9);
+    }
     ck_assert_int_eq(cpose_gp3p_rays(I.pw, NULL, I.d, 0u, P), CPOSE_ERR_INVALID_ARG);
     /* non-finite */
     memcpy(a, I.pw, sizeof a); a[4] = NAN;
@@ -709,13 +922,19 @@ int main(void)
     tcase_add_test(tc, test_pep14_contract);
     tcase_add_test(tc, test_decomposition);
     tcase_add_test(tc, test_full_random);
+    tcase_add_test(tc, test_full_random_pep14);
     tcase_add_test(tc, test_full_random_svd_nullspace);
     tcase_add_test(tc, test_central);
+    tcase_add_test(tc, test_central_pep14);
     tcase_add_test(tc, test_full_random_pep14_full);
     tcase_add_test(tc, test_methods);
+    tcase_add_test(tc, test_polish_flag);
+    tcase_add_test(tc, test_pose_ma);
     tcase_add_test(tc, test_rays_front_only);
     tcase_add_test(tc, test_plane_through_origin_and_scale);
     tcase_add_test(tc, test_far_camera_origin);
+    tcase_add_test(tc, test_far_points);
+    tcase_add_test(tc, test_nearly_collinear);
     tcase_add_test(tc, test_deterministic_and_batch);
     tcase_add_test(tc, test_degenerate_inputs);
     suite_add_tcase(s, tc);

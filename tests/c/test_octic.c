@@ -541,7 +541,8 @@ START_TEST(test_status)
     ck_assert_int_eq(cpose__quadrics_octic(NULL, sol, 8), CPOSE_ERR_INVALID_ARG);
     ck_assert_int_eq(cpose__quadrics_octic(kt->k, NULL, 8), CPOSE_ERR_INVALID_ARG);
     ck_assert_int_eq(cpose__quadrics_octic(kt->k, sol, -1), CPOSE_ERR_INVALID_ARG);
-    ck_assert_int_eq(cpose__quadrics_octic(kt->k, sol, 3), CPOSE_ERR_BUFFER_TOO_SMALL);
+    /* fewer slots than solutions: the best max_sol are kept (test_more_solutions_than_slots) */
+    ck_assert_int_eq(cpose__quadrics_octic(kt->k, sol, 0), 0);
     double k[3][10];
     memcpy(k, kt->k, sizeof k);
     k[2][4] = NAN;
@@ -562,6 +563,46 @@ START_TEST(test_status)
 }
 END_TEST
 
+/* More accepted candidates than output slots (issue 7: the octic path returned
+ * CPOSE_ERR_BUFFER_TOO_SMALL, which no caller documents): the max_sol with the smallest residual are
+ * kept, each a genuine solution of the full set. */
+START_TEST(test_more_solutions_than_slots)
+{
+    tu_rng g;
+    tu_seed(&g, 77);
+    int tested = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        double pts[7][3], k[3][10], all[8][3], few[8][3];
+        planted_system(&g, pts, k, -2.0, 2.0);
+        const int na = solve((const double(*)[10])k, all);
+        ck_assert_int_ge(na, 7);
+        for (int m = 0; m <= 3; ++m) {
+            const int nf = cpose__quadrics_octic((const double(*)[10])k, few, m);
+            ck_assert_msg(nf == (m < na ? m : na), "trial %d, %d slots: returned %d of %d", trial, m, nf, na);
+            for (int i = 0; i < nf; ++i) {
+                ck_assert_msg(nearest((const double(*)[3])all, na, few[i]) <= 1e-9, "trial %d: kept a non-solution", trial);
+                ck_assert(rel_residual((const double(*)[10])k, few[i]) <= 1e-9);
+            }
+        }
+        tested++;
+    }
+    ck_assert_int_eq(tested, 200);
+    /* the fuzz input of issue 7 (nearly collinear points 1e9 from the origin) through the gP3P entry */
+    const double pw[9] = {3053452016.537282, -1526726734.5639775, -1526725141.0052483,
+                          2097151.1102591222, -1048576.0539587757, -1048574.9594816266,
+                          2097154.3506624908, -1048579.3853905115, -1048574.4976812899};
+    const double d[9] = {6641995.8724153442, -422485.43386460724, 12478399.842236085,
+                         4308429.0216714833, -274044.49098581931, 8094289.9238644466,
+                         3808625.1213004622, -242254.48711097174, 7155299.9173997343};
+    const double o[9] = {-0.91627536954858668, -0.34156047853642968, -0.41015162786276566,
+                         -1.0099738951283004, 1.4484188302855538, 2.3964949818611121,
+                         1.3937782406094976, -0.14019195871569351, 0.72647315042314198};
+    cpose_pose P[8];
+    const int r = cpose_gp3p_rays(pw, o, d, CPOSE_GP3P_OCTIC, P);
+    ck_assert_msg(r >= 0 || r == CPOSE_ERR_DEGENERATE, "status %d", r);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("octic");
@@ -578,6 +619,7 @@ int main(void)
     tcase_add_test(tc, test_vs_pep14_gp3p);
     tcase_add_test(tc, test_nullspace_fast);
     tcase_add_test(tc, test_status);
+    tcase_add_test(tc, test_more_solutions_than_slots);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

@@ -251,6 +251,74 @@ START_TEST(test_near_degenerate)
 }
 END_TEST
 
+/* One world point far from the other two (issue 7: 1e16 away, poses off their bearings by 1e-2):
+ * two near points at depth 2-4, the third at 1e3..1e18 in a random direction in front, at a random
+ * index. The ground truth must be found, and every returned pose must be a rotation with all three
+ * points on their bearings (sin <= 1e-9). */
+START_TEST(test_far_vertex)
+{
+    tu_rng g;
+    tu_seed(&g, 4404);
+    tu_worst wr = {"p3p far vertex (1e3..1e18) rotation error", 0, 0};
+    tu_worst wb = {"p3p far vertex worst bearing sine of returned poses", 0, 0};
+    enum { T = 3000 };
+    int miss = 0;
+    for (int k = 0; k < T; ++k) {
+        double R[9], t[3], X[9], F[9];
+        tu_rotation(&g, R);
+        for (int c = 0; c < 3; ++c)
+            t[c] = tu_range(&g, -1.0, 1.0);
+        const int fi = (int)(tu_uniform(&g) * 3.0);
+        const double far = pow(10.0, tu_range(&g, 3.0, 18.0));
+        for (int i = 0; i < 3; ++i) {
+            double P[3];
+            if (i == fi) {
+                double u[3] = {tu_range(&g, -0.5, 0.5), tu_range(&g, -0.5, 0.5), 1.0};
+                const double n = tu_norm(u, 3);
+                for (int c = 0; c < 3; ++c)
+                    P[c] = u[c] / n * far;
+            } else {
+                P[0] = tu_range(&g, -1.0, 1.0), P[1] = tu_range(&g, -1.0, 1.0), P[2] = tu_range(&g, 2.0, 4.0);
+            }
+            for (int c = 0; c < 3; ++c) {
+                F[3 * i + c] = P[c];
+                X[3 * i + c] = R[c] * (P[0] - t[0]) + R[3 + c] * (P[1] - t[1]) + R[6 + c] * (P[2] - t[2]);
+            }
+        }
+        cpose_pose poses[4];
+        const int n = cpose_p3p(X, F, poses);
+        ck_assert_msg(n >= 0, "case %d (far index %d at %.3e): status %d", k, fi, far, n);
+        double best = INFINITY;
+        for (int q = 0; q < n; ++q) {
+            double RtR[9];
+            cpose_mat3_mul_tn(poses[q].R, poses[q].R, RtR);
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    ck_assert(fabs(RtR[3 * a + b] - (a == b)) <= 1e-9);
+            for (int i = 0; i < 3; ++i) {
+                double pc[3], cr[3];
+                cpose_mat3_vec(poses[q].R, X + 3 * i, pc);
+                for (int c = 0; c < 3; ++c)
+                    pc[c] += poses[q].t[c];
+                cpose_vec3_cross(pc, F + 3 * i, cr);
+                const double sn = cpose_vec3_norm(cr) / (cpose_vec3_norm(pc) * cpose_vec3_norm(F + 3 * i));
+                tu_worst_update(&wb, sn);
+                ck_assert_msg(sn <= 1e-9 && cpose_vec3_dot(pc, F + 3 * i) > 0.0, "case %d pose %d point %d: sin %.3e", k, q, i, sn);
+            }
+            best = fmin(best, tu_max_abs_diff(poses[q].R, R, 9));
+        }
+        if (best <= 1e-6)
+            tu_worst_update(&wr, best);
+        else
+            miss++;
+    }
+    tu_worst_report(&wr);
+    tu_worst_report(&wb);
+    printf("p3p far vertex: ground truth missed on %d of %d\n", miss, T);
+    ck_assert_int_le(miss, T / 1000);
+}
+END_TEST
+
 START_TEST(test_known_answer)
 {
     /* identity pose, points on the unit axes: (bearings = points); the identity must be among the
@@ -361,6 +429,7 @@ int main(void)
     tcase_add_test(tc, test_random_ground_truth);
     tcase_add_test(tc, test_vs_gp3p);
     tcase_add_test(tc, test_near_degenerate);
+    tcase_add_test(tc, test_far_vertex);
     tcase_add_test(tc, test_known_answer);
     tcase_add_test(tc, test_deterministic_and_scaling);
     tcase_add_test(tc, test_status);

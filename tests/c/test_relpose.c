@@ -482,6 +482,40 @@ START_TEST(test_bad_input)
 }
 END_TEST
 
+/* Without a majority of points in front, LIN / 7-point / EMMG say NO_SOLUTION but res still holds
+ * a valid pose (best branch, cost = eta): the documented "not validated" result. */
+START_TEST(test_no_majority_in_front)
+{
+    tu_rng g;
+    tu_seed(&g, 20);
+    static scene s;
+    int nosol = 0;
+    for (int k = 0; k < 60; ++k) {
+        size_t n = k % 3 == 0 ? 7 : 12;
+        make_scene(&g, n, 0.0, &s);
+        /* the opposite ray direction in view 2: same image points, every point "behind" camera 2 */
+        for (size_t i = 0; i < 3 * n; ++i) s.x2[i] = -s.x2[i];
+        cpose_relpose_result res[3];
+        int st[3];
+        st[0] = cpose_relpose_lin(s.x1, s.x2, n, &res[0]);
+        st[1] = cpose_relpose_emmg(s.x1, s.x2, n, NULL, NULL, &res[1]);
+        st[2] = n == 7 ? cpose_relpose_7pt(s.x1, s.x2, CPOSE_RELPOSE_7PT_MIN_COST, &res[2]) : st[0];
+        if (n != 7) res[2] = res[0];
+        for (int m = 0; m < 3; ++m) {
+            ck_assert(st[m] == CPOSE_OK || st[m] == CPOSE_ERR_NO_SOLUTION);
+            ck_assert_int_eq(res[m].status, st[m]);
+            nosol += st[m] == CPOSE_ERR_NO_SOLUTION;
+            ck_assert(cpose_mat3_is_rotation(res[m].R, 1e-12));
+            ck_assert_double_le(fabs(cpose_vec3_norm(res[m].t) - 1.0), 1e-14);
+            double eta;
+            ck_assert_int_eq(cpose_relpose_algebraic_error(s.x1, s.x2, n, res[m].E, &eta), CPOSE_OK);
+            ck_assert_double_le(fabs(eta - res[m].cost), 1e-12 * (eta + 1e-300) + 1e-25);
+        }
+    }
+    ck_assert_int_gt(nosol, 0);
+}
+END_TEST
+
 START_TEST(test_normalize_points)
 {
     tu_rng g;
@@ -507,6 +541,8 @@ START_TEST(test_normalize_points)
     }
     double Ks[9] = { 0, 0, 400, 0, 600, 300, 0, 0, 1 };
     ck_assert_int_eq(cpose_normalize_points(Ks, p, 20, x), CPOSE_ERR_SINGULAR);
+    double Kc[9] = { 556, -1.6e14, 832, 0, 532, 752, 0, 0, 513 }; /* condition ~1e14: no camera */
+    ck_assert_int_eq(cpose_normalize_points(Kc, p, 20, x), CPOSE_ERR_SINGULAR);
     p[3] = NAN;
     ck_assert_int_eq(cpose_normalize_points(K, p, 20, x), CPOSE_ERR_NONFINITE);
     ck_assert_int_eq(cpose_normalize_points(NULL, p, 20, x), CPOSE_ERR_INVALID_ARG);
@@ -527,6 +563,7 @@ int main(void)
     tcase_add_test(tc, test_emmg_noise_free);
     tcase_add_test(tc, test_emmg_stationary);
     tcase_add_test(tc, test_bad_input);
+    tcase_add_test(tc, test_no_majority_in_front);
     tcase_add_test(tc, test_normalize_points);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);

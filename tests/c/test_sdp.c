@@ -475,16 +475,72 @@ START_TEST(test_bad_input)
         x1[3 * i] = 0.1; x1[3 * i + 1] = 0.2; x1[3 * i + 2] = 1.0;
         x2[3 * i] = 0.1; x2[3 * i + 1] = 0.2; x2[3 * i + 2] = 1.0;
     }
-    int st = cpose_relpose_sdp(x1, x2, 20, NULL, &res, &rep);
-    if (st >= 0) { /* if it answers, the answer is a valid pose with a valid bound */
-        ck_assert(cpose_mat3_is_rotation(res.R, 1e-9));
-        ck_assert_double_lt(fabs(cpose_vec3_norm(res.t) - 1.0), 1e-12);
-        ck_assert_double_le(rep.lower_bound, res.cost * (1 + 1e-12));
-    }
+    ck_assert_int_eq(cpose_relpose_sdp(x1, x2, 20, NULL, &res, &rep), CPOSE_ERR_DEGENERATE);
+    ck_assert_int_eq(res.status, CPOSE_ERR_DEGENERATE);
     /* all zeros: no information at all */
     memset(x1, 0, sizeof x1);
     memset(x2, 0, sizeof x2);
     ck_assert_int_lt(cpose_relpose_sdp(x1, x2, 20, NULL, &res, &rep), 0);
+}
+END_TEST
+
+/* The documented DEGENERATE classes (as cpose_relpose_emmg / LIN): coincident points, collinear 3D
+ * points, pure rotation (zero baseline), for n = 7 (7-point path), 8 and 30; the same scenes with a
+ * baseline and points in general position must still be solved and certified. */
+enum { DG_COINC, DG_COLLIN, DG_PURE, DG_GENERAL };
+
+static void degenerate_scene(tu_rng *g, int cls, size_t n, double *x1, double *x2, double R[9], double t[3])
+{
+    tu_rotation_angle(g, tu_range(g, 0.1, 0.6), R);
+    tu_unit3(g, t);
+    if (cls == DG_PURE) t[0] = t[1] = t[2] = 0.0;
+    double A[3] = {tu_range(g, -1, 1), tu_range(g, -1, 1), tu_range(g, 4, 5)};
+    double D[3] = {tu_range(g, -1, 1), tu_range(g, -1, 1), tu_range(g, -0.5, 0.5)};
+    for (size_t i = 0; i < n; ++i) {
+        double X[3], Y[3], u = tu_range(g, -1, 1);
+        for (int k = 0; k < 3; ++k) {
+            if (cls == DG_COINC) X[k] = A[k];
+            else if (cls == DG_COLLIN) X[k] = A[k] + u * D[k];
+            else X[k] = k < 2 ? tu_range(g, -1.5, 1.5) : tu_range(g, 3, 6);
+        }
+        cpose_mat3_vec(R, X, Y);
+        for (int k = 0; k < 3; ++k) Y[k] += t[k];
+        for (int k = 0; k < 3; ++k) {
+            x1[3 * i + k] = X[k] / X[2];
+            x2[3 * i + k] = Y[k] / Y[2];
+        }
+    }
+}
+
+START_TEST(test_degenerate_classes)
+{
+    tu_rng g;
+    tu_seed(&g, 610);
+    static double x1[3 * NMAX], x2[3 * NMAX];
+    const size_t ns[3] = {7, 8, 30};
+    for (int cls = DG_COINC; cls <= DG_GENERAL; ++cls)
+        for (int k = 0; k < 3; ++k)
+            for (int rep_i = 0; rep_i < 2; ++rep_i) {
+                size_t n = ns[k];
+                double R[9], t[3];
+                degenerate_scene(&g, cls, n, x1, x2, R, t);
+                cpose_relpose_result res, em;
+                cpose_sdp_report rep;
+                int st = cpose_relpose_sdp(x1, x2, n, NULL, &res, &rep);
+                if (cls == DG_GENERAL) {
+                    ck_assert_int_eq(st, CPOSE_OK);
+                    ck_assert_int_eq(rep.certified, 1);
+                    ck_assert_double_lt(cpose_rotation_angle(res.R, R), 1e-6);
+                    continue;
+                }
+                ck_assert_msg(st == CPOSE_ERR_DEGENERATE, "class %d n=%zu: status %d", cls, n, st);
+                ck_assert_int_eq(res.status, CPOSE_ERR_DEGENERATE);
+                /* same verdict as the relpose module (the check is shared, not re-implemented) */
+                ck_assert_int_eq(cpose_relpose_emmg(x1, x2, n, NULL, NULL, &em), CPOSE_ERR_DEGENERATE);
+                /* the full-SDP path reports the same */
+                cpose_sdp_options o = {0.0, 0, 1, 0};
+                ck_assert_int_eq(cpose_relpose_sdp(x1, x2, n, &o, &res, NULL), CPOSE_ERR_DEGENERATE);
+            }
 }
 END_TEST
 
@@ -503,6 +559,7 @@ static Suite *suite(void)
     tcase_add_test(tc, test_noise_free_certified);
     tcase_add_test(tc, test_noisy_certified_global);
     tcase_add_test(tc, test_bad_input);
+    tcase_add_test(tc, test_degenerate_classes);
     suite_add_tcase(s, tc);
     return s;
 }

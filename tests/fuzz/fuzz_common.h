@@ -390,7 +390,13 @@ static inline void fz_setup(const char *const *names, int n)
 /* Selector: fixed by FZ_ONLY, else the first byte. */
 static inline int fz_select(fz_in *in)
 {
-    int s = fz_only >= 0 ? fz_only : fz_u8(in) % fz_nentries;
+    int s = fz_only;
+    if (s < 0) {
+        s = fz_u8(in) % fz_nentries;
+        /* re-seed from the payload alone: an input with the selector byte prepended decodes exactly as
+         * the payload does under FZ_ONLY=<entry> (the regression files rely on this) */
+        fz_init(in, in->p, in->n);
+    }
     fz_count[s]++;
     fz_ntracked = 0;
     fz_where = fz_names[s];

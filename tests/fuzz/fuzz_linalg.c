@@ -176,7 +176,7 @@ static void do_sym3(fz_in *in, int mode, uint64_t *seed)
                w[1], w[2]);
     double m = fz_maxabs(A, 9);
     if (m == 0) m = 1;
-    near(w[0] + w[1] + w[2], A[0] + A[4] + A[8], 1e-12 * m * 3 + 1e-300, "trace");
+    near(w[0] / m + w[1] / m + w[2] / m, A[0] / m + A[4] / m + A[8] / m, 1e-12 * 3, "trace / max|a|");
     if (!withV) return;
     check_orthonormal_cols(V, 3, 3, 1e-12, "sym3_eig V");
     double det;

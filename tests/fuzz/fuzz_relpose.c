@@ -59,16 +59,36 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (fz_skip_extreme(K, 9) || fz_skip_extreme(P, (int)(2 * n))) return 0;
         FZ_REQUIRE(fz_finite(X1, (int)(3 * n)), "non-finite x");
         double km = fz_maxabs(K, 9);
+        /* tolerance scaled by the condition number of the row-equilibrated K (the accuracy of K^-1 p) */
+        double Ke[9], Ki[9], cond = 1e300;
+        for (int rr = 0; rr < 3; ++rr) {
+            double m = fz_maxabs(K + 3 * rr, 3);
+            for (int c = 0; c < 3; ++c) Ke[3 * rr + c] = m > 0 ? K[3 * rr + c] / m : 0;
+        }
+        if (cpose_mat3_inv(Ke, Ki) == CPOSE_OK) cond = 3 * fz_maxabs(Ke, 9) * 3 * fz_maxabs(Ki, 9);
+        double ntol = 1e-5 + 1e-14 * cond;
         for (size_t i = 0; i < n; ++i) {
-            double y[3], want[3] = {P[2 * i], P[2 * i + 1], 1.0};
-            for (int rr = 0; rr < 3; ++rr) y[rr] = K[3 * rr] * X1[3 * i] + K[3 * rr + 1] * X1[3 * i + 1] + K[3 * rr + 2] * X1[3 * i + 2];
-            /* x ~ K^-1 (p, 1): K x proportional to (p, 1) */
-            double c[3];
-            fz_cross(y, want, c);
-            double rel = fz_norm3(c) / (fz_norm3(y) * fz_norm3(want) + 1e-300);
-            fz_note_res(rel);
-            (void)km;
-            FZ_REQUIRE(rel <= 1e-6, "K x not parallel to (p, 1): %.3e (point %zu)", rel, i);
+            /* backward error of x ~ K^-1 (p, 1) (the library scales x to x_3 = 1): |K x - lambda (p, 1)|
+             * row by row, relative to max_j |K_rj| max_j |x_j| (the normwise bound of a backward-stable
+             * solve on the row-equilibrated K) */
+            double y[3], mag[3], want[3] = {P[2 * i], P[2 * i + 1], 1.0};
+            for (int rr = 0; rr < 3; ++rr) {
+                y[rr] = mag[rr] = 0;
+                for (int c = 0; c < 3; ++c) {
+                    y[rr] += K[3 * rr + c] * X1[3 * i + c];
+                    mag[rr] = fmax(mag[rr], 3 * fz_maxabs(K + 3 * rr, 3) * fz_maxabs(X1 + 3 * i, 3));
+                }
+            }
+            if (!fz_finite(y, 3) || !fz_finite(mag, 3)) continue; /* K x overflows in this check */
+            double lam = fz_dot(y, want) / fz_dot(want, want), worst = 0;
+            for (int rr = 0; rr < 3; ++rr) {
+                double den = mag[rr] + fabs(lam * want[rr]) + 1e-300;
+                double e = fabs(y[rr] - lam * want[rr]) / den;
+                if (e > worst) worst = e;
+            }
+            (void)ntol; (void)km;
+            fz_note_res(worst);
+            FZ_REQUIRE(worst <= 1e-9, "K x != lambda (p, 1): backward error %.3e (point %zu)", worst, i);
         }
         return 0;
     }
@@ -266,7 +286,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!isfinite(ref)) return 0; /* overflowing squares: no reference */
         FZ_REQUIRE(isfinite(eta) && eta >= 0, "eta %g", eta);
         double em = fz_maxabs(E, 9);
-        FZ_REQUIRE(fabs(eta - ref) <= 1e-9 * ref + 1e-12 * sc * em * em * 9 + 1e-300, "eta %.17g vs %.17g", eta, ref);
+        double tol = 1e-9 * ref + 1e-12 * sc * em * em * 9 + 1e-300;
+        if (isnan(tol)) return 0; /* inf * 0 in the bound: no reference */
+        FZ_REQUIRE(fabs(eta - ref) <= tol, "eta %.17g vs %.17g", eta, ref);
         return 0;
     }
     }

@@ -14,7 +14,9 @@
 #   FUZZ_EXTRA="..."    extra libFuzzer flags
 #   FZ_SKIP_EXTREME=1, FZ_ALLOW_STATUS=-8,..  passed to the harnesses (see fuzz_common.h)
 # The corpus of every run is kept in $FUZZ_OUT/corpus/<run> and grows across invocations; crashes
-# go to $FUZZ_OUT/artifacts/<run>-crash-*. Exit status 1 if any run found a contract violation,
+# go to $FUZZ_OUT/artifacts/<run>-crash-*. Per-harness runs first replay tests/fuzz/regressions/<harness>/*
+# (recorded findings: a selector byte + the payload; replay one by hand with
+# `FZ_DUMP=1 $FUZZ_OUT/bin/fuzz_<harness> tests/fuzz/regressions/<harness>/<file>`, which prints the arrays). Exit status 1 if any run found a contract violation,
 # a sanitizer error or a crash, 2 if a harness does not build.
 # Example (the CI short run): tests/fuzz/run_fuzz.sh 30
 # Example (long campaign, one entry point): FUZZ_SPLIT=1 FUZZ_ENTRIES=p3p tests/fuzz/run_fuzz.sh 3600 10000000
@@ -106,11 +108,21 @@ run_one() {
   mkdir -p "$corpus"
   local args=(-max_total_time="$SECS" -max_len=4096 -print_final_stats=1 -timeout=60 -rss_limit_mb=2048
               -artifact_prefix="$OUT/artifacts/$name-")
+  local regdir="$ROOT/tests/fuzz/regressions/$t" seeds=()
+  if [ -z "$e" ] && [ -d "$regdir" ] && [ -n "$(ls -A "$regdir" 2>/dev/null)" ]; then
+    # Replay the recorded findings first (each file: selector byte + payload), then seed the corpus with them.
+    if ! "$OUT/bin/fuzz_$t" "$regdir"/* >"$OUT/logs/$name-replay.log" 2>&1; then
+      printf '%-40s FAIL   replay of tests/fuzz/regressions/%s (log %s)\n' "$name" "$t" "$OUT/logs/$name-replay.log"
+      grep -h -B1 -A2 'CONTRACT VIOLATION\|ERROR: AddressSanitizer\|runtime error' "$OUT/logs/$name-replay.log" | grep -v '^ *#' | head -6
+      return 1
+    fi
+    seeds=("$regdir")
+  fi
   [ -n "$RUNS" ] && args+=(-runs="$RUNS")
   local t0 t1
   t0=$(date +%s)
   # shellcheck disable=SC2086
-  FZ_ONLY="$e" "$OUT/bin/fuzz_$t" "${args[@]}" ${FUZZ_EXTRA:-} "$corpus" >"$log" 2>&1
+  FZ_ONLY="$e" "$OUT/bin/fuzz_$t" "${args[@]}" ${FUZZ_EXTRA:-} "$corpus" "${seeds[@]}" >"$log" 2>&1
   local rc=$?
   t1=$(date +%s)
   local execs

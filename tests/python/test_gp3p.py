@@ -38,6 +38,14 @@ def instance(rng, central=False):
     return pw, d, m, x, R, t
 
 
+def lines_and_motion(rng, pc, d):
+    """Lines through camera points pc along unit d (reference points behind by U[0, 100]) and a
+    random motion: world points, moments, R, t."""
+    x = pc - rng.uniform(0, 100, (3, 1)) * d
+    R, t = rotation(rng), rng.uniform(-250, 250, 3)
+    return (pc - t) @ R, np.cross(x, d), R, t
+
+
 # ---- oracle --------------------------------------------------------------------------------------
 def incidence(pose_R, pose_t, pw, d, m):
     """Relative distance of each transformed point from its line (d x p + m = 0)."""
@@ -145,6 +153,41 @@ def test_central_against_oracle(rng):
         assert all(any(matches(p.R, p.t, Ro, to, 1e-5) for p in poses) for Ro, to in ref)
 
 
+def test_methods_against_oracle_and_each_other(rng):
+    """Default (None) is the octic route bitwise; the paper's route (pep14: eigenproblem + Ma
+    decomposition) returns the same solution set, and both match the oracle and the ground truth."""
+    for k in range(60):
+        pw, d, m, x, R, t = instance(rng, central=(k % 4 == 0))
+        sets = {meth: cpose.gp3p_rays(pw, x, d, method=meth) for meth in (None, "octic", "pep14")}
+        assert len(sets[None]) == len(sets["octic"]) == len(sets["pep14"]) >= 1
+        for p, q in zip(sets[None], sets["octic"]):
+            assert np.array_equal(p.R, q.R) and np.array_equal(p.t, q.t)
+        for p in sets["pep14"]:
+            assert any(matches(p.R, p.t, q.R, q.t, 1e-9) for q in sets["octic"])
+        ref = oracle_poses(pw, d, m)
+        for meth in ("octic", "pep14"):
+            poses = sets[meth]
+            assert any(matches(p.R, p.t, R, t, 1e-9) for p in poses), meth
+            for p in poses:
+                assert np.all(incidence(p.R, p.t, pw, d, m) < 1e-9)
+            for Ro, to in ref:
+                assert any(matches(p.R, p.t, Ro, to, 1e-5) for p in poses), meth
+
+
+def test_polish_keeps_the_set_and_tightens_incidences(rng):
+    worst_plain, worst_polish = 0.0, 0.0
+    for k in range(80):
+        pw, d, m, x, R, t = instance(rng, central=(k % 4 == 0))
+        plain = cpose.gp3p_rays(pw, x, d)
+        polished = cpose.gp3p_rays(pw, x, d, polish=True)
+        assert len(plain) == len(polished)
+        for p, q in zip(plain, polished):
+            assert matches(p.R, p.t, q.R, q.t, 1e-9)
+            worst_plain = max(worst_plain, incidence(p.R, p.t, pw, d, m).max())
+            worst_polish = max(worst_polish, incidence(q.R, q.t, pw, d, m).max())
+    assert worst_polish <= 1e-14 and worst_polish <= worst_plain
+
+
 def test_rays_methods_and_front_only(rng):
     for _ in range(40):
         pw, d, m, x, R, t = instance(rng)
@@ -248,10 +291,7 @@ def test_two_parallel_lines(rng):
         d = rng.standard_normal((3, 3))
         d[2] = d[1]
         d /= np.linalg.norm(d, axis=1, keepdims=True)
-        x = pc - rng.uniform(0, 100, (3, 1)) * d
-        m = np.cross(x, d)
-        R, t = rotation(rng), rng.uniform(-250, 250, 3)
-        pw = (pc - t) @ R
+        pw, m, R, t = lines_and_motion(rng, pc, d)
         poses = cpose.gp3p(pw, d, m)
         assert any(matches(p.R, p.t, R, t) for p in poses)
         for Ro, to in oracle_poses(pw, d, m):
@@ -267,10 +307,7 @@ def test_nearly_collinear_points(rng):
         pc = np.stack([a, b, a + 0.37 * (b - a) + 0.05 * rng.standard_normal(3)])
         d = rng.standard_normal((3, 3))
         d /= np.linalg.norm(d, axis=1, keepdims=True)
-        x = pc - rng.uniform(0, 100, (3, 1)) * d
-        m = np.cross(x, d)
-        R, t = rotation(rng), rng.uniform(-250, 250, 3)
-        pw = (pc - t) @ R
+        pw, m, R, t = lines_and_motion(rng, pc, d)
         poses = cpose.gp3p(pw, d, m)
         for p in poses:
             assert np.all(incidence(p.R, p.t, pw, d, m) < 1e-9)

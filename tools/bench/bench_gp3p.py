@@ -232,18 +232,10 @@ def general_case(rng, n, res, log):
              max_orthogonality=float(orth), deterministic=det, time_batch_us=t_batch * 1e6,
              time_single_us=run_cpose_single(I, range(min(n, 20000))) * 1e6)
     res["cpose_gp3p"] = s
-    log(f"cpose gp3p (PEP14):  {fmt(s)}  sols {s['mean_solutions']:.3f} / front {s['mean_solutions_front']:.3f}"
-        f"  max inc {s['max_incidence']:.1e}  det {det}  {t_batch * 1e6:.2f} us/call (batch)"
-        f"  {s['time_single_us']:.2f} us/call (python)")
-
-    oc, t_oc = run_cpose_rays(I, "octic", sl)
-    Ro, to, co = pad(oc, 8)
-    s = summary(*best_errors(Ro, to, co, I))
-    s.update(mean_solutions=float(co.mean()), time_single_us=t_oc * 1e6,
-             same_set_as_pep14=float(same_sets(R, t, c, Ro, to, co).mean()))
-    res["cpose_gp3p_octic"] = s
-    log(f"cpose gp3p (octic):  {fmt(s)}  sols {s['mean_solutions']:.3f}  same set as PEP14 "
-        f"{s['same_set_as_pep14']:.5f}  {t_oc * 1e6:.2f} us/call (python, rays)")
+    log(f"cpose gp3p (default = octic):  {fmt(s)}  sols {s['mean_solutions']:.3f} / front "
+        f"{s['mean_solutions_front']:.3f}  max inc {s['max_incidence']:.1e}  det {det}  "
+        f"{t_batch * 1e6:.2f} us/call (batch)  {s['time_single_us']:.2f} us/call (python)")
+    pep14_case(I, sl, R, t, c, res, log, "cpose_gp3p_pep14", "cpose gp3p (pep14)")
 
     if poselib is not None:
         pl, t_pl = run_poselib_gp3p(I, sl)
@@ -260,6 +252,24 @@ def general_case(rng, n, res, log):
             f"{res['cpose_gp3p']['time_single_us'] / s['time_single_us']:.2f}")
 
 
+def pep14_case(I, sl, R, t, c, res, log, key, label):
+    """The paper's route (method="pep14") on the same instances: errors, incidences, same set as the
+    default (octic) route."""
+    pe, t_pe = run_cpose_rays(I, "pep14", sl)
+    Rq, tq, cq = pad(pe, 8)
+    valid = np.arange(8)[None] < cq[:, None]
+    inc = incidences(np.nan_to_num(Rq), np.nan_to_num(tq), I)[valid]
+    fm = front_mask(np.nan_to_num(Rq), np.nan_to_num(tq), I) & valid
+    s = summary(*best_errors(Rq, tq, cq, I))
+    s.update(mean_solutions=float(cq.mean()), mean_solutions_front=float(fm.sum(1).mean()),
+             max_incidence=float(inc.max()), incidence_over_1e9=int((inc > 1e-9).sum()),
+             time_single_us=t_pe * 1e6, same_set_as_default=float(same_sets(R, t, c, Rq, tq, cq).mean()))
+    res[key] = s
+    log(f"{label}:  {fmt(s)}  sols {s['mean_solutions']:.3f} / front {s['mean_solutions_front']:.3f}  max inc "
+        f"{s['max_incidence']:.1e}  same set as default {s['same_set_as_default']:.5f}  "
+        f"{t_pe * 1e6:.2f} us/call (python, rays)")
+
+
 def central_case(rng, n, res, log, perspective):
     key = "perspective" if perspective else "central"
     I = instances(rng, n, central=True, perspective=perspective)
@@ -273,8 +283,9 @@ def central_case(rng, n, res, log, perspective):
     s.update(mean_solutions=float(c.mean()), mean_solutions_front=float(fm.sum(1).mean()),
              max_incidence=float(inc.max()), pairs=bool(np.all(c % 2 == 0)), time_batch_us=t_batch * 1e6)
     res[f"cpose_gp3p_{key}"] = s
-    log(f"[{key}] cpose gp3p:  {fmt(s)}  sols {s['mean_solutions']:.3f} / front {s['mean_solutions_front']:.3f}"
+    log(f"[{key}] cpose gp3p (default):  {fmt(s)}  sols {s['mean_solutions']:.3f} / front {s['mean_solutions_front']:.3f}"
         f"  max inc {s['max_incidence']:.1e}  {t_batch * 1e6:.2f} us/call (batch)")
+    pep14_case(I, sl, R, t, c, res, log, f"cpose_gp3p_pep14_{key}", f"[{key}] cpose gp3p (pep14)")
     # front-only poses of cpose as a set (for comparison with the P3P solvers)
     Rf = np.where(fm[:, :, None, None], R, np.nan)
     tf = np.where(fm[:, :, None], t, np.nan)
@@ -311,11 +322,11 @@ def interleaved_timing(rng, n, res, log):
     Pc, Bc = np.ascontiguousarray(C["pw"]), np.ascontiguousarray(C["pc"])
     K = np.eye(3)
     fns = {
-        "cpose.gp3p (PEP14)": lambda i: cpose.gp3p(P[i], D[i], M[i]),
-        "cpose.gp3p_rays octic": lambda i: cpose.gp3p_rays(P[i], X[i], D[i], method="octic"),
-        "raw cpose_gp3p (PEP14)": lambda i: lib.cpose_gp3p(dptr(P[i]), dptr(D[i]), dptr(M[i]), out),
-        "raw cpose_gp3p_rays octic": lambda i: lib.cpose_gp3p_rays(dptr(P[i]), dptr(X[i]), dptr(D[i]),
-                                                                   lib.CPOSE_GP3P_OCTIC, out),
+        "cpose.gp3p (default)": lambda i: cpose.gp3p(P[i], D[i], M[i]),
+        "cpose.gp3p_rays pep14": lambda i: cpose.gp3p_rays(P[i], X[i], D[i], method="pep14"),
+        "raw cpose_gp3p (default)": lambda i: lib.cpose_gp3p(dptr(P[i]), dptr(D[i]), dptr(M[i]), out),
+        "raw cpose_gp3p_rays pep14": lambda i: lib.cpose_gp3p_rays(dptr(P[i]), dptr(X[i]), dptr(D[i]),
+                                                                   lib.CPOSE_GP3P_PEP14, out),
     }
     if poselib is not None:
         fns["poselib.gp3p"] = lambda i: poselib.gp3p(X[i], D[i], P[i])
@@ -339,8 +350,8 @@ def interleaved_timing(rng, n, res, log):
     for k, v in tm.items():
         log(f"  {k:<28} {v:8.2f} us")
     if "poselib.gp3p" in tm:
-        log(f"  ratio cpose.gp3p (PEP14) / poselib.gp3p = {tm['cpose.gp3p (PEP14)'] / tm['poselib.gp3p']:.2f}, "
-            f"octic rays / poselib.gp3p = {tm['cpose.gp3p_rays octic'] / tm['poselib.gp3p']:.2f}")
+        log(f"  ratio cpose.gp3p (default) / poselib.gp3p = {tm['cpose.gp3p (default)'] / tm['poselib.gp3p']:.2f}, "
+            f"pep14 rays / poselib.gp3p = {tm['cpose.gp3p_rays pep14'] / tm['poselib.gp3p']:.2f}")
 
 
 def fmt(s):

@@ -152,7 +152,7 @@ def run_synthetic(trials, big_trials, seed):
                    ref_time_ms_median=float(np.nanmedian([w["ref_time_ms"] for w in rows])),
                    ref_iters_median=float(np.median([w["ref_iters"] for w in rows])),
                    below_ref=int(sum(w["rel"] < -1e-6 for w in rows)),
-                   failing=[w for w in rows if abs(w["rel"]) > 1e-6 or not w["certified"]])
+                   failing=[w for w in rows if not abs(w["rel"]) <= 1e-6 or not w["certified"]])  # NaN ref included
         if N <= 12:
             for name, v in errs.items():
                 v = np.array(v)

@@ -37,7 +37,9 @@ import sys
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "bindings", "python"))
+_DEV = os.path.join(ROOT, "bindings", "python")
+if any(f.startswith("_cpose") for f in os.listdir(os.path.join(_DEV, "cpose"))):
+    sys.path.insert(0, _DEV)  # the in-place development build, else the installed package
 import cpose  # noqa: E402
 
 DELTAS = [10.0 ** -k for k in range(0, 16)]

@@ -44,7 +44,8 @@ def _mat33(a, name):
 
 
 def gp3p(points_world, line_dirs, line_moments):
-    """All poses (list of Pose, at most 8) with point i on Plücker line i (d_i, m_i)."""
+    """All poses (list of Pose, at most 8) with point i on Plücker line i (d_i, m_i); the default
+    (octic) route, as gp3p_rays(..., method=None)."""
     P = _mat33(points_world, "points_world")
     D = _mat33(line_dirs, "line_dirs")
     M = _mat33(line_moments, "line_moments")
@@ -53,22 +54,28 @@ def gp3p(points_world, line_dirs, line_moments):
     return _poses(buf, n)
 
 
-def gp3p_rays(points_world, origins, dirs, front_only=False, method=None):
+def gp3p_rays(points_world, origins, dirs, front_only=False, method=None, polish=False):
     """Poses for rays origin_i + s dir_i (directions need not be unit). front_only keeps poses with
-    every point ahead along its ray; method: None (library default), "pep14" or "octic"."""
+    every point ahead along its ray. method:
+      None or "octic": the default, fast route (degree-8 polynomial, pose directly on the known plane);
+      "pep14": the paper's four steps (14x14 polynomial eigenvalue problem, Ma et al.'s homography
+               decomposition with the known plane, Gauss-Newton polish), 4-6x slower.
+    Both return the same solution sets (tools/bench/results/gp3p.md). polish=True adds one Gauss-Newton
+    step on the incidences to every pose (CPOSE_GP3P_POLISH; the pep14 route always does it)."""
     if method not in _METHODS:
         raise ValueError(f"method: expected one of {sorted(k for k in _METHODS if k)} or None, got {method!r}")
     P = _mat33(points_world, "points_world")
     O = _mat33(origins, "origins")
     D = _mat33(dirs, "dirs")
-    flags = _METHODS[method] | (lib.CPOSE_FRONT_ONLY if front_only else 0)
+    flags = (_METHODS[method] | (lib.CPOSE_FRONT_ONLY if front_only else 0)
+             | (lib.CPOSE_GP3P_POLISH if polish else 0))
     buf, out = _out(8)
     n = check(lib.cpose_gp3p_rays(P, O, D, flags, out), "cpose_gp3p_rays")
     return _poses(buf, n)
 
 
 def gp3p_batch(points_world, line_dirs, line_moments):
-    """n problems in one C call: inputs (n,3,3) -> (R (n,8,3,3), t (n,8,3), count (n,)).
+    """n problems in one C call (default route): inputs (n,3,3) -> (R (n,8,3,3), t (n,8,3), count (n,)).
     Unused slots are NaN; count[i] < 0 is the cpose_status of a problem that failed."""
     P = as_array(points_world, (None, 3, 3), "points_world")
     n = P.shape[0]
