@@ -21,12 +21,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 set(CPOSE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
-# TEMPORARY (integration phase, removed before release): executables link even if a declared
-# function is not written yet, so one module's work in progress does not stop the others' builds.
-option(CPOSE_DEV_LENIENT_LINK "Link test/tool executables with unresolved symbols allowed" ON)
-if(CPOSE_DEV_LENIENT_LINK)
-  set(CPOSE_EXE_LINK_FLAGS -Wl,--unresolved-symbols=ignore-all)
-endif()
+
 if(CPOSE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -111,7 +106,6 @@ if(CPOSE_BUILD_TOOLS)
     add_executable(${name} ${src})
     target_compile_options(${name} PRIVATE ${CPOSE_WARNINGS})
     target_link_libraries(${name} PRIVATE cpose)
-    target_link_options(${name} PRIVATE ${CPOSE_EXE_LINK_FLAGS})
   endforeach()
 endif()
 

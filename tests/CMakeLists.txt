@@ -20,7 +20,6 @@ foreach(src ${CPOSE_C_TESTS})
   # Tests may reach internal (non-public) headers of the modules they test.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE cpose_testutil)
-  target_link_options(${name} PRIVATE ${CPOSE_EXE_LINK_FLAGS})
   if(name MATCHES "_lapacke$")
     target_include_directories(${name} PRIVATE ${LAPACKE_INCLUDE_DIR})
     target_link_libraries(${name} PRIVATE cpose_lapacke ${LAPACKE_LIB} ${OPENBLAS_LIB})

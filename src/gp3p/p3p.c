@@ -188,6 +188,19 @@ static double fast_cbrt(double v)
     return copysign(y, v);
 }
 
+/* Point x on the unit bearing f under (R, t), in front: |(R x + t) x f|^2 <= 1e-18 |R x + t|^2 +
+ * (64 eps scale)^2, scale = |x|_max + |t|_max (the rounding of R x + t itself). */
+static inline int on_bearing(const double R[9], const double t[3], const double x[3], const double f[3], double scale)
+{
+    const double p0 = R[0] * x[0] + R[1] * x[1] + R[2] * x[2] + t[0];
+    const double p1 = R[3] * x[0] + R[4] * x[1] + R[5] * x[2] + t[1];
+    const double p2 = R[6] * x[0] + R[7] * x[1] + R[8] * x[2] + t[2];
+    const double cx = p1 * f[2] - p2 * f[1], cy = p2 * f[0] - p0 * f[2], cz = p0 * f[1] - p1 * f[0];
+    const double rt = 64.0 * DBL_EPSILON * scale;
+    return p0 * f[0] + p1 * f[1] + p2 * f[2] > 0.0 &&
+           cx * cx + cy * cy + cz * cz <= 1e-18 * (p0 * p0 + p1 * p1 + p2 * p2) + rt * rt;
+}
+
 /* The form of the symmetric E (11 12 13 22 23 33) on the plane spanned by g1 = e_pi + a1 e_mm,
  * g2 = e_pj + a2 e_mm: qa x^2 + 2 qb x y + qc y^2. */
 static inline void restrict_form(const double E[6], int pi, int pj, int mm, double a1, double a2, double *qa, double *qb,
@@ -386,6 +399,7 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
         xn[i] = MAXD(fabs(X[3 * i]), MAXD(fabs(X[3 * i + 1]), fabs(X[3 * i + 2])));
     const double ssum = s[0] + s[1] + s[2];
     const int ka = xn[0] <= xn[1] ? (xn[0] <= xn[2] ? 0 : 2) : (xn[1] <= xn[2] ? 1 : 2);
+    const int ko[2] = {ka == 0 ? 1 : 0, ka == 2 ? 1 : 2}; /* the other two */
 
     double init[4][3];
     int ninit = 0, count = 0;
@@ -653,20 +667,8 @@ candidates:
                 int ok = wok && fabs(n0 - 1.0) <= 1e-10 && fabs(n2 - 1.0) <= 1e-10 && fabs(o02) <= 1e-10;
                 const double *R = out->R;
                 const double tn = MAXD(fabs(out->t[0]), MAXD(fabs(out->t[1]), fabs(out->t[2])));
-                for (int i = 0; i < 3 && ok; ++i) {
-                    if (i == ka)
-                        continue;
-                    const double *x = X + 3 * i;
-                    double pc[3];
-                    for (int r = 0; r < 3; ++r)
-                        pc[r] = R[3 * r] * x[0] + R[3 * r + 1] * x[1] + R[3 * r + 2] * x[2] + out->t[r];
-                    const double cx = pc[1] * f[i][2] - pc[2] * f[i][1], cy = pc[2] * f[i][0] - pc[0] * f[i][2],
-                                 cz = pc[0] * f[i][1] - pc[1] * f[i][0];
-                    const double p2 = pc[0] * pc[0] + pc[1] * pc[1] + pc[2] * pc[2];
-                    const double rt = 64.0 * DBL_EPSILON * (xn[i] + tn);
-                    ok = pc[0] * f[i][0] + pc[1] * f[i][1] + pc[2] * f[i][2] > 0.0 &&
-                         cx * cx + cy * cy + cz * cz <= 1e-18 * p2 + rt * rt;
-                }
+                ok = ok && on_bearing(R, out->t, X + 3 * ko[0], f[ko[0]], xn[ko[0]] + tn) &&
+                     on_bearing(R, out->t, X + 3 * ko[1], f[ko[1]], xn[ko[1]] + tn);
                 if (!ok)
                     continue;
             }

@@ -80,9 +80,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 }
             }
             if (!fz_finite(y, 3) || !fz_finite(mag, 3)) continue; /* K x overflows in this check */
-            double lam = fz_dot(y, want) / fz_dot(want, want), worst = 0;
-            for (int rr = 0; rr < 3; ++rr) {
-                double den = mag[rr] + fabs(lam * want[rr]) + 1e-300;
+            /* lambda from the third row (want_3 = 1): its own rounding enters rows 1, 2 as |p_r| mag_3 */
+            double lam = y[2], worst = 0;
+            for (int rr = 0; rr < 2; ++rr) {
+                double den = mag[rr] + fabs(want[rr]) * mag[2] + 1e-300;
                 double e = fabs(y[rr] - lam * want[rr]) / den;
                 if (e > worst) worst = e;
             }
