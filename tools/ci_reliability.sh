@@ -9,7 +9,8 @@
 #       there (no error up to that point; the uncapped run is recorded in
 #       tools/bench/results/reliability.md), set CPOSE_VALGRIND_CAP=0 for no cap;
 #   (c) the symbol check (no heap, no I/O, and no writable global data in the core objects);
-#   (d) the short fuzz run: every libFuzzer harness for CPOSE_FUZZ_SECONDS (default 30) s.
+#   (d) the short fuzz run: every libFuzzer harness for CPOSE_FUZZ_SECONDS (default 30) s, after
+#       replaying the recorded findings in tests/fuzz/regressions.
 # Usage: tools/ci_reliability.sh            (all stages)
 #        tools/ci_reliability.sh asan valgrind symbols fuzz   (a subset, in this order)
 # Environment: CPOSE_VALGRIND_CAP (s, default 10), CPOSE_FUZZ_SECONDS (default 30), JOBS.
@@ -145,7 +146,11 @@ symbols)
   ;;
 fuzz)
   echo "== (d) short fuzz run: every harness ${FUZZ_SECONDS}s (ASan+UBSan, tests/fuzz/run_fuzz.sh)"
-  if FUZZ_OUT="$OUT/fuzz" FUZZ_JOBS="$JOBS" tests/fuzz/run_fuzz.sh "$FUZZ_SECONDS" >"$OUT/fuzz.log" 2>&1; then
+  # A fixed seed (reproducible CI), and the output checks skipped for inputs beyond 1e150 / below
+  # 1e-150 (FZ_SKIP_EXTREME: results there may not be representable; that class is covered by the
+  # x 1e+-150 columns of test_bad_input and by strict runs of tests/fuzz/run_fuzz.sh).
+  if FUZZ_OUT="$OUT/fuzz" FUZZ_JOBS="$JOBS" FZ_SKIP_EXTREME="${FZ_SKIP_EXTREME:-1}" FUZZ_EXTRA="${FUZZ_EXTRA:--seed=20261212}" \
+     tests/fuzz/run_fuzz.sh "$FUZZ_SECONDS" >"$OUT/fuzz.log" 2>&1; then
     grep -E '^(linalg|gp3p|homography|relpose|sdp) ' "$OUT/fuzz.log" | cut -c1-80
   else
     echo "   FAIL: fuzz run (log $OUT/fuzz.log)"; grep -E 'FAIL|CONTRACT|ERROR|does not' "$OUT/fuzz.log" | head -20; failed=$((failed + 1))

@@ -271,7 +271,8 @@ static inline void fz_check_ret(int r, int lo, int hi, const int *allowed)
 
 /* Non-finite input: the call must fail. The documented status is CPOSE_ERR_NONFINITE; another error
  * (e.g. DEGENERATE found by a streaming check before the NaN was reached) is counted as a status
- * precedence deviation and reported at exit, or is a violation with FZ_STRICT_NONFINITE=1. */
+ * precedence deviation ("nonfinite-other", also used for bad flags + bad data) and reported at exit,
+ * or is a violation with FZ_STRICT_NONFINITE=1. */
 static unsigned long long fz_nonfinite_other[32];
 static inline void fz_nonfinite_ret(int r)
 {

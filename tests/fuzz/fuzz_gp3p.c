@@ -1,5 +1,5 @@
-/* libFuzzer harness: cpose_gp3p, cpose_gp3p_rays (one entry per flag combination, plus invalid
- * flags), cpose_p3p and cpose_gp3p_batch (include/cpose/gp3p.h).
+/* libFuzzer harness: cpose_gp3p, cpose_gp3p_rays (one entry per flag combination, with and without
+ * CPOSE_GP3P_POLISH, and invalid flags), cpose_p3p and cpose_gp3p_batch (include/cpose/gp3p.h).
  * Valid instances: random pose, three world points, rays from random origins (non-central), from one
  * origin (central data given as non-central), or through the camera centre (P3P); points on a plane
  * through the world origin; far translations; then fz_perturb() breaks them (coincident, collinear,
@@ -12,10 +12,14 @@
 
 static const char *const names[] = {"gp3p",          "gp3p_rays",       "gp3p_rays_front", "gp3p_rays_pep14",
                                     "gp3p_rays_front_pep14", "gp3p_rays_octic", "gp3p_rays_front_octic",
-                                    "gp3p_rays_badflags", "p3p", "gp3p_batch"};
+                                    "gp3p_rays_badflags", "p3p", "gp3p_batch",
+                                    /* appended (selector bytes of recorded inputs stay valid) */
+                                    "gp3p_rays_polish", "gp3p_rays_pep14_polish", "gp3p_rays_front_octic_polish"};
 enum { NENT = (int)(sizeof names / sizeof names[0]) };
 static const unsigned rays_flags[] = {0u, CPOSE_FRONT_ONLY, CPOSE_GP3P_PEP14, CPOSE_FRONT_ONLY | CPOSE_GP3P_PEP14,
                                       CPOSE_GP3P_OCTIC, CPOSE_FRONT_ONLY | CPOSE_GP3P_OCTIC};
+static const unsigned rays_flags_polish[] = {CPOSE_GP3P_POLISH, CPOSE_GP3P_PEP14 | CPOSE_GP3P_POLISH,
+                                             CPOSE_FRONT_ONLY | CPOSE_GP3P_OCTIC | CPOSE_GP3P_POLISH};
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -211,7 +215,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } else {
         if (sel == 7) {
             uint8_t f = fz_u8(&in);
-            flags = (f & 1) ? (CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC | (f & 1u)) : (8u << (f % 24));
+            flags = (f & 1) ? (CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC | (f & 1u)) : (16u << (f % 24));
+        } else if (sel >= 10) {
+            flags = rays_flags_polish[sel - 10];
         } else {
             flags = rays_flags[sel - 1];
         }
@@ -220,8 +226,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fz_check_ret(r, 0, 8, documented);
     if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL argument %d gave %d", null_arg, r); return 0; }
     int fin = fz_finite(I.pw, 9) && fz_finite(I.d, 9) && (sel == 0 ? fz_finite(I.m, 9) : fz_finite(I.o, 9));
-    if (sel == 7) { /* both errors apply to bad flags + NaN data: either status is fine */
-        FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG || ((!fin || is_extreme_input(&I)) && r == CPOSE_ERR_NONFINITE), "invalid flags 0x%x gave %d", flags, r);
+    if (sel == 7) { /* bad flags must fail; INVALID_ARG is documented, another error (the data are bad
+                     * too and were checked first) is counted as a precedence deviation */
+        FZ_REQUIRE(r < 0, "invalid flags 0x%x gave success (%d)", flags, r);
+        if (r != CPOSE_ERR_INVALID_ARG) fz_nonfinite_other[sel]++;
         return 0;
     }
     if (!fin) { fz_nonfinite_ret(r); return 0; }

@@ -287,7 +287,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (!isfinite(ref)) return 0; /* overflowing squares: no reference */
         FZ_REQUIRE(isfinite(eta) && eta >= 0, "eta %g", eta);
         double em = fz_maxabs(E, 9);
-        double tol = 1e-9 * ref + 1e-12 * sc * em * em * 9 + 1e-300;
+        /* eta below 1e-240 is not compared: the library accumulates products of squares */
+        double tol = 1e-9 * ref + 1e-12 * sc * em * em * 9 + 1e-240;
         if (isnan(tol)) return 0; /* inf * 0 in the bound: no reference */
         FZ_REQUIRE(fabs(eta - ref) <= tol, "eta %.17g vs %.17g", eta, ref);
         return 0;

@@ -8,7 +8,7 @@ import pytest
 
 import cpose
 
-cp = pytest.importorskip("cvxpy")
+import cvxpy as cp  # noqa: E402  (a test requirement: tools/requirements-test.txt)
 
 QPAIRS = [(a, b) for a in range(4) for b in range(a, 4)]
 
