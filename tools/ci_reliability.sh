@@ -13,7 +13,7 @@
 #       replaying the recorded findings in tests/fuzz/regressions.
 # Usage: tools/ci_reliability.sh            (all stages)
 #        tools/ci_reliability.sh asan valgrind symbols fuzz   (a subset, in this order)
-# Environment: CPOSE_VALGRIND_CAP (s, default 10), CPOSE_FUZZ_SECONDS (default 30), JOBS.
+# Environment: CPOSE_VALGRIND_CAP (s, default 30), CPOSE_FUZZ_SECONDS (default 30), JOBS.
 # Build directories: build-reliability/{asan,release,fuzz,pyasan}. Exit status: number of failed stages.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,7 +21,7 @@ cd "$ROOT"
 JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 PY="${CPOSE_PYTHON:-$ROOT/.venv/bin/python}"
 OUT="$ROOT/build-reliability"
-CAP="${CPOSE_VALGRIND_CAP:-10}"
+CAP="${CPOSE_VALGRIND_CAP:-30}"
 FUZZ_SECONDS="${CPOSE_FUZZ_SECONDS:-30}"
 STAGES="${*:-asan valgrind symbols fuzz}"
 mkdir -p "$OUT"

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: installs what it needs (tools/setup_env.sh), builds with the LAPACKE oracle
-# and the Python binding, and runs every Check suite and pytest through ctest.
+# and the Python binding, runs every Check suite and pytest through ctest, then the reliability
+# stage (tools/ci_reliability.sh: ASan+UBSan build of the Check suites and pytest, valgrind
+# memcheck, the symbol check, a 30 s fuzz run per harness). About 10 minutes on 2 cores.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -15,6 +17,12 @@ ctest --test-dir build --output-on-failure -j "$JOBS"
 
 echo "== per-suite counts (from build/Testing/Temporary/LastTest.log)"
 log=build/Testing/Temporary/LastTest.log
-awk '/^[0-9]+\/[0-9]+ Testing: /{name=$3} /^[0-9]+%: Checks: /{print "  check  " name ": " $0} /^(=+ )?[0-9]+ passed/{print "  pytest " name ": " $0}' "$log"
+awk '/^[0-9]+\/[0-9]+ Testing: /{name=$3} /^[0-9]+%: Checks: /{print "  " name ": " $0} /^(=+ )?[0-9]+ passed/{print "  " name ": " $0}' "$log"
 worst=$(grep -c '^worst ' "$log" || true)
 echo "  ($worst worst-error lines in the log; grep '^worst ' $log)"
+total=$(grep -c '^[0-9]*/[0-9]* Testing: ' "$log" || true)
+failed_tests=$(grep -c '^Test Failed\|Test Failed' "$log" || true)
+
+echo "== reliability stage (tools/ci_reliability.sh)"
+CPOSE_VALGRIND_CAP="${CPOSE_VALGRIND_CAP:-10}" tools/ci_reliability.sh   # 10 s of memcheck per executable keeps CI near 10 min
+echo "ctest: $((total - failed_tests)) passed, $failed_tests failed"

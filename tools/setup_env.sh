@@ -6,9 +6,8 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KIND="${1:-test}"
-APT_PKGS="cmake check pkg-config liblapacke-dev libopenblas-dev gcc make"
-[ "$KIND" = bench ] && APT_PKGS="$APT_PKGS valgrind"
-[ "${CPOSE_FUZZ:-0}" = 1 ] && APT_PKGS="$APT_PKGS clang libclang-rt-14-dev"
+# valgrind, clang and its libFuzzer runtime serve the reliability stage (tools/ci_reliability.sh).
+APT_PKGS="cmake check pkg-config liblapacke-dev libopenblas-dev gcc make valgrind clang libclang-rt-14-dev"
 
 missing=""
 for p in $APT_PKGS; do

@@ -17,7 +17,9 @@
  * Return: number of poses written (0..8, 0..4 for P3P), or a negative cpose_status:
  *   CPOSE_ERR_INVALID_ARG  NULL pointer or unknown flag bits
  *   CPOSE_ERR_NONFINITE    NaN/Inf anywhere in the input
- *   CPOSE_ERR_DEGENERATE   coincident or collinear points, zero or parallel directions,
+ *   CPOSE_ERR_DEGENERATE   coincident or collinear points, zero directions, all three directions
+ *                          parallel (a free translation along them; two parallel rays of a generalized
+ *                          camera are an ordinary, solved case),
  *                          lines that do not satisfy d·m = 0 to rounding
  * Every returned pose satisfies the three incidences to a tolerance relative to the data scale.
  */

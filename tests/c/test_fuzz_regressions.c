@@ -215,6 +215,29 @@ START_TEST(test_p3p_huge_point)
 }
 END_TEST
 
+/* gP3P rays, PEP14 route (with CPOSE_GP3P_POLISH), finite data spanning 1e-310 ... 1e137 (fuzz_gp3p,
+ * entry gp3p_rays_pep14_polish): returned CPOSE_ERR_SINGULAR, not documented in gp3p.h. */
+START_TEST(test_gp3p_pep14_singular_status)
+{
+    const double pw[9] = {0.40161196182173747, 4, -0.77159987929130558,
+                          -5.6365989627457076e-309, 5.1382739599059062e+77, -2.7535669869950993e+128,
+                          -9.2214126633491002e+136, 0.99188232421875, -4.1882993418119765e-310};
+    const double d[9] = {-1.1937117960769683e-12, -2.2209628927549591e-237, -2.0273500950324459e-261,
+                         1.1210098525951708e-63, -2.2116202386716892e-309, 1.2389197573434679e-308,
+                         0, 114, -0.907135009765625};
+    const double o[9] = {1e-08, -5.8774717541114375e-39, 10000000000000000,
+                         -3.6378973527498511e-235, 4.0987171943337073e-220, 6.64480488422319e+53,
+                         96, 2.3277294785181325e-234, 1};
+    static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, 0};
+    const unsigned flags[2] = {CPOSE_GP3P_PEP14 | CPOSE_GP3P_POLISH, CPOSE_GP3P_PEP14};
+    for (int f = 0; f < 2; ++f) {
+        cpose_pose P[8];
+        int r = cpose_gp3p_rays(pw, o, d, flags[f], P);
+        ck_assert_msg(documented(r, ok), "flags %u: undocumented status %d (%s)", flags[f], r, cpose_status_str(r));
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fuzz_regressions");
@@ -225,6 +248,7 @@ int main(void)
     tcase_add_test(tc, test_gp3p_no_convergence_status);
     tcase_add_test(tc, test_gp3p_octic_buffer_status);
     tcase_add_test(tc, test_p3p_huge_point);
+    tcase_add_test(tc, test_gp3p_pep14_singular_status);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
