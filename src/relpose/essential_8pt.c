@@ -19,8 +19,9 @@
  * (identical points, pure rotation, planar scene...): no unique E. */
 static const double kRankTol = 1e-10;
 
-/* Triangular solves with an n x n upper-triangular T (row stride ld) whose reciprocal pivots are inv. */
-static void solve_upper(const double *T, int n, int ld, const double *inv, double *x)
+/* Triangular solves with an n x n upper-triangular T (row stride ld) whose reciprocal pivots are inv:
+ * x <- T^-1 x and x <- T^-T x (shared with nullspace2_sqrt.c through relpose_internal.h). */
+void cpose__relpose_solve_upper(const double *T, int n, int ld, const double *inv, double *x)
 {
     for (int i = n - 1; i >= 0; --i) {
         double s = x[i];
@@ -29,7 +30,7 @@ static void solve_upper(const double *T, int n, int ld, const double *inv, doubl
     }
 }
 
-static void solve_upper_t(const double *T, int n, int ld, const double *inv, double *x)
+void cpose__relpose_solve_upper_t(const double *T, int n, int ld, const double *inv, double *x)
 {
     for (int i = 0; i < n; ++i) {
         double s = x[i];
@@ -86,7 +87,7 @@ int cpose__relpose_smallest_vector(const double Rd[81], double e[9], double *s9,
     pivots(Rd, 9, 9, delta, inv);
     /* inverse iteration x <- (Rd^T Rd)^-1 x; the rate is (s9/s8)^2 */
     for (int i = 0; i < 9; ++i) x[i] = 1.0;
-    solve_upper(Rd, 9, 9, inv, x);
+    cpose__relpose_solve_upper(Rd, 9, 9, inv, x);
     normalise(x, 9);
     /* Stopping: converged when the step is at rounding level, or when the predicted remaining error
      * d r / (1 - r) (r = ratio of successive steps) is; a ratio >= 1/2 means either the rounding floor
@@ -96,8 +97,8 @@ int cpose__relpose_smallest_vector(const double Rd[81], double e[9], double *s9,
     double prev = HUGE_VAL;
     for (int it = 0; it < 40 && !conv; ++it) {
         for (int i = 0; i < 9; ++i) z[i] = x[i];
-        solve_upper_t(Rd, 9, 9, inv, z);
-        solve_upper(Rd, 9, 9, inv, z);
+        cpose__relpose_solve_upper_t(Rd, 9, 9, inv, z);
+        cpose__relpose_solve_upper(Rd, 9, 9, inv, z);
         if (!(normalise(z, 9) > 0.0)) break;
         double dp = 0.0, dm = 0.0;
         for (int i = 0; i < 9; ++i) {
@@ -154,10 +155,10 @@ int cpose__relpose_smallest_vector(const double Rd[81], double e[9], double *s9,
     double invT[8], y[8], rho = 0.0;
     pivots(&T[0][0], 8, 8, delta, invT);
     for (int i = 0; i < 8; ++i) y[i] = 1.0;
-    solve_upper(&T[0][0], 8, 8, invT, y);
+    cpose__relpose_solve_upper(&T[0][0], 8, 8, invT, y);
     normalise(y, 8);
-    solve_upper_t(&T[0][0], 8, 8, invT, y); /* one step: an order-of-magnitude estimate suffices */
-    solve_upper(&T[0][0], 8, 8, invT, y);
+    cpose__relpose_solve_upper_t(&T[0][0], 8, 8, invT, y); /* one step: an order-of-magnitude estimate suffices */
+    cpose__relpose_solve_upper(&T[0][0], 8, 8, invT, y);
     rho = normalise(y, 8);
     *s8_bound = rho > 0.0 ? 1.0 / sqrt(rho) : 0.0;
     return CPOSE_OK;

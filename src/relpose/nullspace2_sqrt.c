@@ -15,24 +15,6 @@
 
 #include "relpose_internal.h"
 
-static void solve_upper(const double *T, int n, int ld, const double *inv, double *x)
-{
-    for (int i = n - 1; i >= 0; --i) {
-        double s = x[i];
-        for (int j = i + 1; j < n; ++j) s -= T[ld * i + j] * x[j];
-        x[i] = s * inv[i];
-    }
-}
-
-static void solve_upper_t(const double *T, int n, int ld, const double *inv, double *x)
-{
-    for (int i = 0; i < n; ++i) {
-        double s = x[i];
-        for (int j = 0; j < i; ++j) s -= T[ld * j + i] * x[j];
-        x[i] = s * inv[i];
-    }
-}
-
 static void pivots(const double *T, int n, int ld, double delta, double *inv)
 {
     for (int i = 0; i < n; ++i) {
@@ -96,8 +78,8 @@ int cpose__relpose_nullspace2_sqrt(const double Rd[81], double F1[9], double F2[
         b[i] = (i & 1) ? -1.0 : 1.0;
     }
     b[8] = 0.5; /* not orthogonal to the last pivot direction, not parallel to a */
-    solve_upper(Rd, 9, 9, inv, a);
-    solve_upper(Rd, 9, 9, inv, b);
+    cpose__relpose_solve_upper(Rd, 9, 9, inv, a);
+    cpose__relpose_solve_upper(Rd, 9, 9, inv, b);
     if (!orth2(a, b)) return svd_fallback(Rd, F1, F2, s7_est);
     int conv = 0;
     double prev = HUGE_VAL;
@@ -107,10 +89,10 @@ int cpose__relpose_nullspace2_sqrt(const double Rd[81], double F1[9], double F2[
             za[i] = a[i];
             zb[i] = b[i];
         }
-        solve_upper_t(Rd, 9, 9, inv, za);
-        solve_upper(Rd, 9, 9, inv, za);
-        solve_upper_t(Rd, 9, 9, inv, zb);
-        solve_upper(Rd, 9, 9, inv, zb);
+        cpose__relpose_solve_upper_t(Rd, 9, 9, inv, za);
+        cpose__relpose_solve_upper(Rd, 9, 9, inv, za);
+        cpose__relpose_solve_upper_t(Rd, 9, 9, inv, zb);
+        cpose__relpose_solve_upper(Rd, 9, 9, inv, zb);
         if (!orth2(za, zb)) break;
         /* subspace change: the part of the new basis outside the old span */
         double d = 0.0;
@@ -182,12 +164,12 @@ int cpose__relpose_nullspace2_sqrt(const double Rd[81], double F1[9], double F2[
     double invT[7], y[7], ny = 0.0;
     pivots(&T[0][0], 7, 7, delta, invT);
     for (int i = 0; i < 7; ++i) y[i] = 1.0;
-    solve_upper(&T[0][0], 7, 7, invT, y);
+    cpose__relpose_solve_upper(&T[0][0], 7, 7, invT, y);
     for (int i = 0; i < 7; ++i) ny += y[i] * y[i];
     ny = sqrt(ny);
     for (int i = 0; i < 7; ++i) y[i] /= ny;
-    solve_upper_t(&T[0][0], 7, 7, invT, y);
-    solve_upper(&T[0][0], 7, 7, invT, y);
+    cpose__relpose_solve_upper_t(&T[0][0], 7, 7, invT, y);
+    cpose__relpose_solve_upper(&T[0][0], 7, 7, invT, y);
     double rho = 0.0;
     for (int i = 0; i < 7; ++i) rho += y[i] * y[i];
     rho = sqrt(rho);

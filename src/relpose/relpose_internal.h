@@ -100,4 +100,8 @@ int cpose__relpose_nullspace2_sqrt(const double Rd[81], double F1[9], double F2[
 /* LIN 8-point on a given Rd: closest essential E (singular values 1, 1, 0); returns 1 or DEGENERATE. */
 int cpose__essential_8pt_sqrt(const double Rd[81], double E[9]);
 
+/* x <- T^-1 x and x <- T^-T x for an n x n upper-triangular T (row stride ld), reciprocal pivots inv. */
+void cpose__relpose_solve_upper(const double *T, int n, int ld, const double *inv, double *x);
+void cpose__relpose_solve_upper_t(const double *T, int n, int ld, const double *inv, double *x);
+
 #endif
