@@ -14,6 +14,8 @@ OUT="$ROOT/results"
 mkdir -p "$OUT"
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCPOSE_BUILD_TESTS=OFF -DCPOSE_BUILD_TOOLS=ON >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" >/dev/null || { echo "build failed"; exit 1; }
+# The Python benchmarks put bindings/python first on sys.path: build the extension there too.
+"$PY" bindings/python/cpose_build.py --inplace >/dev/null || { echo "extension build failed"; exit 1; }
 
 if [ "$MODE" = full ]; then T=100000; TH=1000000; TR=100; TS=100; TF=100000; else T=10000; TH=100000; TR=100; TS=20; TF=10000; fi
 failed=()
@@ -38,10 +40,11 @@ step p3p             "$PY" tools/bench/bench_p3p.py --trials "$T" --json "$OUT/p
 step callgrind       tools/bench/callgrind_minimal.sh "$BUILD" 1000
 step homography      "$PY" tools/bench/bench_homography.py --trials "$T" --c-trials "$TH" --build "$BUILD" --json "$OUT/homography.json"
 step relpose         "$PY" tools/bench/bench_relpose.py --trials "$TR" --json "$OUT/relpose.json"
-step relpose_c       "$BUILD/bench_relpose"
+step relpose_c       "$BUILD/bench_relpose" --trials 51 --json "$OUT/relpose_c.json"
 step sdp             "$PY" tools/bench/bench_sdp.py --trials "$TS" --json "$OUT/sdp.json"
-step sdp_c           "$BUILD/bench_sdp"
-step sweeps          "$PY" tools/bench/degeneracy_sweeps.py
+step sdp_c           "$BUILD/bench_sdp" --trials "$TS" --n 7 --n 8 --n 9 --n 12 --n 100 --n 1000
+step sweeps          "$PY" tools/bench/degeneracy_sweeps.py --trials "$TR"
+step threads         "$BUILD/thread_stress" 100000
 step figures         "$PY" tools/bench/figures.py --trials "$TF" --results "$OUT"
 echo
 if [ ${#failed[@]} -eq 0 ]; then echo "all benchmarks ran; results in results/"; else echo "failed: ${failed[*]}"; exit 1; fi
