@@ -13,24 +13,6 @@
 
 /* ---- helpers --------------------------------------------------------------- */
 
-/* Random n x n orthogonal matrix: product of n Householder reflections of normal vectors. */
-static void rand_orth(tu_rng *g, int n, double *Q)
-{
-    for (int i = 0; i < n * n; ++i) Q[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
-    double v[32];
-    for (int r = 0; r < n; ++r) {
-        double s = 0.0;
-        for (int i = 0; i < n; ++i) { v[i] = tu_normal(g); s += v[i] * v[i]; }
-        if (s == 0.0) continue;
-        for (int i = 0; i < n; ++i) { /* Q <- Q (I - 2 v v^T / s) */
-            double d = 0.0;
-            for (int j = 0; j < n; ++j) d += Q[i * n + j] * v[j];
-            d *= 2.0 / s;
-            for (int j = 0; j < n; ++j) Q[i * n + j] -= d * v[j];
-        }
-    }
-}
-
 /* C = A B (A m x k, B k x n) */
 static void matmul(const double *A, const double *B, int m, int k, int n, double *C)
 {
@@ -42,39 +24,10 @@ static void matmul(const double *A, const double *B, int m, int k, int n, double
         }
 }
 
-/* A = Q diag(d) Q^T */
-static void sym_from(const double *Q, const double *d, int n, double *A)
-{
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            double s = 0.0;
-            for (int k = 0; k < n; ++k) s += Q[i * n + k] * d[k] * Q[j * n + k];
-            A[i * n + j] = s;
-        }
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < i; ++j) A[j * n + i] = A[i * n + j];
-}
-
-static double maxabs(const double *a, int n)
-{
-    double m = 0.0;
-    for (int i = 0; i < n; ++i) m = fmax(m, fabs(a[i]));
-    return m;
-}
-
-/* Frobenius norm, scaled so it neither overflows nor underflows */
-static double fro(const double *A, int n)
-{
-    double m = maxabs(A, n), s = 0.0;
-    if (m == 0.0) return 0.0;
-    for (int i = 0; i < n; ++i) s += (A[i] / m) * (A[i] / m);
-    return m * sqrt(s);
-}
-
 /* max_j ||A v_j - w_j v_j|| / ||A||_F (computed on A / max|a_ij| so nothing overflows) */
 static double sym_residual(const double *A, int n, const double *w, const double *V)
 {
-    double worst = 0.0, m = maxabs(A, n * n), nA = fro(A, n * n);
+    double worst = 0.0, m = tu_maxabs(A, n * n), nA = tu_fro(A, n * n);
     if (m == 0.0) m = nA = 1.0;
     for (int j = 0; j < n; ++j) {
         double r = 0.0;
@@ -87,20 +40,6 @@ static double sym_residual(const double *A, int n, const double *w, const double
         if (r > worst) worst = r;
     }
     return worst;
-}
-
-/* max |V^T V - I| for V n x k */
-static double orth_err(const double *V, int n, int k)
-{
-    double e = 0.0;
-    for (int a = 0; a < k; ++a)
-        for (int b = 0; b < k; ++b) {
-            double s = 0.0;
-            for (int i = 0; i < n; ++i) s += V[i * k + a] * V[i * k + b];
-            s = fabs(s - (a == b ? 1.0 : 0.0));
-            if (s > e) e = s;
-        }
-    return e;
 }
 
 static void sort_asc(double *d, int n)
@@ -164,9 +103,9 @@ START_TEST(test_mat3_inv)
         cpose_mat3_mul(A, Ai, P);
         for (int i = 0; i < 3; ++i) P[4 * i] -= 1.0;
         /* |A A^-1 - I| <= c eps cond(A); compute cond via the inverse itself */
-        double cond = fro(A, 9) * fro(Ai, 9);
-        tu_worst_update(&w, maxabs(P, 9) / cond);
-        ck_assert_msg(maxabs(P, 9) < 20 * EPS * cond, "inverse residual");
+        double cond = tu_fro(A, 9) * tu_fro(Ai, 9);
+        tu_worst_update(&w, tu_maxabs(P, 9) / cond);
+        ck_assert_msg(tu_maxabs(P, 9) < 20 * EPS * cond, "inverse residual");
     }
     tu_worst_report(&w);
     const double Z[9] = { 1, 2, 3, 2, 4, 6, 1, 0, 1 }; /* rank 2 */
@@ -343,7 +282,7 @@ static void check_sym3(const double *A, const double *dtrue, double tol_w, tu_wo
 {
     double w[3], V[9];
     ck_assert_int_eq(cpose_sym3_eig(A, w, V), CPOSE_OK);
-    double r = sym_residual(A, 3, w, V), o = orth_err(V, 3, 3);
+    double r = sym_residual(A, 3, w, V), o = tu_orth_err(V, 3, 3, 3);
     tu_worst_update(wres, r);
     tu_worst_update(wo, o);
     ck_assert_msg(r < 4e-15, "sym3 residual %g", r);
@@ -351,7 +290,7 @@ static void check_sym3(const double *A, const double *dtrue, double tol_w, tu_wo
     ck_assert_msg(cpose_mat3_det(V) > 0.0, "V right-handed");
     ck_assert(w[0] <= w[1] && w[1] <= w[2]);
     if (dtrue) {
-        double nA = fmax(fro(A, 9), DBL_MIN);
+        double nA = fmax(tu_fro(A, 9), DBL_MIN);
         double d[3] = { dtrue[0], dtrue[1], dtrue[2] };
         sort_asc(d, 3);
         for (int i = 0; i < 3; ++i) {
@@ -387,7 +326,7 @@ START_TEST(test_sym3_eig)
         }
         double sc = (t % 16 == 7) ? pow(10.0, tu_range(&g, -200, 200)) : 1.0;
         for (int i = 0; i < 3; ++i) d[i] *= sc;
-        sym_from(R, d, 3, A);
+        tu_sym_from(R, d, 3, A);
         /* w is exact for the rounded A up to ~eps ||A||; the construction adds ~eps ||A|| */
         check_sym3(A, d, 4e-15, &wres, &wo, &ww);
     }
@@ -396,7 +335,7 @@ START_TEST(test_sym3_eig)
     double w[3], V[9];
     ck_assert_int_eq(cpose_sym3_eig(I3, w, V), CPOSE_OK);
     ck_assert(w[0] == 2 && w[1] == 2 && w[2] == 2);
-    ck_assert(orth_err(V, 3, 3) == 0.0);
+    ck_assert(tu_orth_err(V, 3, 3, 3) == 0.0);
     const double Z[9] = { 0 };
     ck_assert_int_eq(cpose_sym3_eig(Z, w, V), CPOSE_OK);
     ck_assert(w[0] == 0 && w[2] == 0 && cpose_mat3_det(V) == 1.0);
@@ -433,7 +372,7 @@ START_TEST(test_sym_eig)
     double Q[1024], A[1024], V[1024], d[32], w[32];
     for (int t = 0; t < 3000; ++t) {
         int n = 1 + t % 32;
-        rand_orth(&g, n, Q);
+        tu_rand_orth(&g, n, Q);
         for (int i = 0; i < n; ++i) d[i] = tu_normal(&g);
         if (t % 5 == 1)
             for (int i = 0; i < n; ++i) d[i] = (double)(i % 3); /* heavily repeated */
@@ -441,7 +380,7 @@ START_TEST(test_sym_eig)
             for (int i = 0; i < n; ++i) d[i] = 1.0 + 1e-12 * (i % 2); /* nearly repeated cluster */
         if (t % 5 == 3)
             for (int i = 0; i < n; ++i) d[i] = pow(10.0, tu_range(&g, -8, 8)) * (i % 2 ? -1 : 1); /* graded */
-        sym_from(Q, d, n, A);
+        tu_sym_from(Q, d, n, A);
         double nA2 = 0.0;
         for (int i = 0; i < n; ++i) nA2 = fmax(nA2, fabs(d[i]));
         /* only the lower triangle is read: poison the upper one */
@@ -450,7 +389,7 @@ START_TEST(test_sym_eig)
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j) Ap[i * n + j] = 1e30;
         ck_assert_int_eq(cpose_sym_eig(Ap, n, w, V), CPOSE_OK);
-        double r = sym_residual(A, n, w, V), o = orth_err(V, n, n);
+        double r = sym_residual(A, n, w, V), o = tu_orth_err(V, n, n, n);
         tu_worst_update(&wres, r);
         tu_worst_update(&wo, o);
         ck_assert_msg(r < 1e-14, "sym_eig residual %g n %d", r, n);
@@ -470,7 +409,7 @@ START_TEST(test_sym_eig)
     memset(A, 0, sizeof A);
     ck_assert_int_eq(cpose_sym_eig(A, 32, w, V), CPOSE_OK);
     for (int i = 0; i < 32; ++i) ck_assert(w[i] == 0.0);
-    ck_assert(orth_err(V, 32, 32) == 0.0);
+    ck_assert(tu_orth_err(V, 32, 32, 32) == 0.0);
     for (int i = 0; i < 5; ++i) A[i * 5 + i] = 5.0 - i;
     ck_assert_int_eq(cpose_sym_eig(A, 5, w, NULL), CPOSE_OK);
     for (int i = 0; i < 5; ++i) ck_assert(w[i] == 1.0 + i);
@@ -497,8 +436,8 @@ START_TEST(test_svd_nullspace)
     for (int t = 0; t < 4000; ++t) {
         int m = 1 + (int)(tu_next(&g) % 32), n = 1 + (int)(tu_next(&g) % 16);
         int r = m < n ? m : n;
-        rand_orth(&g, m, U);
-        rand_orth(&g, n, W);
+        tu_rand_orth(&g, m, U);
+        tu_rand_orth(&g, n, W);
         for (int i = 0; i < r; ++i) st[i] = (t % 3 == 0) ? pow(10.0, tu_range(&g, -8, 8)) : tu_uniform(&g) + 0.01;
         if (t % 7 == 1 && r > 2) st[r - 1] = st[r - 2] = 0.0; /* rank deficient */
         /* A = U[:, :r] diag(st) W[:, :r]^T */
@@ -519,7 +458,7 @@ START_TEST(test_svd_nullspace)
             tu_worst_update(&ws, e);
             ck_assert_msg(e < 2e-14, "singular value err %g (m %d n %d)", e, m, n);
         }
-        double o = orth_err(V, n, n);
+        double o = tu_orth_err(V, n, n, n);
         tu_worst_update(&wo, o);
         ck_assert_msg(o < 2e-14, "V orthogonality %g", o);
         /* A v_j = s_j u_j: ||A v_j|| = s_j */
@@ -541,7 +480,7 @@ START_TEST(test_svd_nullspace)
         for (int i = 0; i < rank * 10; ++i) C[i] = tu_normal(&g) * ((t % 2) ? pow(10.0, tu_range(&g, -4, 4)) : 1.0);
         matmul(B, C, 9, rank, 10, A);
         ck_assert_int_eq(cpose_nullspace(A, 9, 10, k, N, sv), CPOSE_OK);
-        double nA = fro(A, 90), worst = 0.0;
+        double nA = tu_fro(A, 90), worst = 0.0;
         for (int j = 0; j < k; ++j) {
             double x2 = 0.0;
             for (int i = 0; i < 9; ++i) {
@@ -553,7 +492,7 @@ START_TEST(test_svd_nullspace)
         }
         tu_worst_update(&wn, worst);
         ck_assert_msg(worst < 1e-14, "null residual %g", worst);
-        double o = orth_err(N, 10, k);
+        double o = tu_orth_err(N, 10, k, k);
         tu_worst_update(&wno, o);
         ck_assert(o < 1e-14);
         ck_assert(sv[rank - 1] > 1e3 * sv[rank]); /* gap at the rank */
@@ -700,7 +639,7 @@ static double match_eigs(const double *wr, const double *wi, const double *tr, c
 
 static double eig_residual(const double *A, int n, const double *wr, const double *wi, const double *V)
 {
-    double worst = 0.0, nA = fmax(fro(A, n * n), DBL_MIN);
+    double worst = 0.0, nA = fmax(tu_fro(A, n * n), DBL_MIN);
     for (int k = 0; k < n; ++k) {
         if (wi[k] != 0.0) {
             for (int i = 0; i < n; ++i) ck_assert(V[i * n + k] == 0.0);
@@ -758,7 +697,7 @@ START_TEST(test_eig)
         ck_assert_int_eq(cpose_eig(A, n, wr, wi, V), CPOSE_OK);
         for (int k = 0; k < n; ++k)
             if (wi[k] > 0.0) ck_assert(k + 1 < n && wi[k + 1] == -wi[k] && wr[k + 1] == wr[k]);
-        double nA = fro(A, n * n);
+        double nA = tu_fro(A, n * n);
         /* eigenvalue condition is at most cond(X) ~ 1/rc; errors are eps ||A|| cond */
         double e = match_eigs(wr, wi, tr, ti, n) / nA * rc;
         tu_worst_update(&wev, e);

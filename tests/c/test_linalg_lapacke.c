@@ -22,51 +22,10 @@ void openblas_set_num_threads(int num_threads); /* OpenBLAS extension: keep the 
 
 /* ---- helpers --------------------------------------------------------------------- */
 
-static double maxabs(const double *a, int n)
-{
-    double m = 0.0;
-    for (int i = 0; i < n; ++i) m = fmax(m, fabs(a[i]));
-    return m;
-}
-
-static double fro(const double *A, int n)
-{
-    double m = maxabs(A, n), s = 0.0;
-    if (m == 0.0) return 0.0;
-    for (int i = 0; i < n; ++i) s += (A[i] / m) * (A[i] / m);
-    return m * sqrt(s);
-}
-
-static void rand_orth(tu_rng *g, int n, double *Q)
-{
-    for (int i = 0; i < n * n; ++i) Q[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
-    double v[32];
-    for (int r = 0; r < n; ++r) {
-        double s = 0.0;
-        for (int i = 0; i < n; ++i) { v[i] = tu_normal(g); s += v[i] * v[i]; }
-        for (int i = 0; i < n; ++i) {
-            double d = 0.0;
-            for (int j = 0; j < n; ++j) d += Q[i * n + j] * v[j];
-            d *= 2.0 / s;
-            for (int j = 0; j < n; ++j) Q[i * n + j] -= d * v[j];
-        }
-    }
-}
-
-static void sym_from(const double *Q, const double *d, int n, double *A)
-{
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j <= i; ++j) {
-            double s = 0.0;
-            for (int k = 0; k < n; ++k) s += Q[i * n + k] * d[k] * Q[j * n + k];
-            A[i * n + j] = A[j * n + i] = s;
-        }
-}
-
 /* max_j ||A v_j - w_j v_j|| / ||A||_F, A scaled first so nothing overflows */
 static double residual(const double *A, int n, const double *w, const double *wi, const double *V, int ldv)
 {
-    double m = maxabs(A, n * n), nA = fro(A, n * n), worst = 0.0;
+    double m = tu_maxabs(A, n * n), nA = tu_fro(A, n * n), worst = 0.0;
     if (m == 0.0) m = nA = 1.0;
     for (int j = 0; j < n; ++j) {
         if (wi && wi[j] != 0.0) continue;
@@ -79,18 +38,6 @@ static double residual(const double *A, int n, const double *w, const double *wi
         worst = fmax(worst, sqrt(r) * m / nA);
     }
     return worst;
-}
-
-static double orth_err(const double *V, int n, int k, int ldv)
-{
-    double e = 0.0;
-    for (int a = 0; a < k; ++a)
-        for (int b = 0; b < k; ++b) {
-            double s = 0.0;
-            for (int i = 0; i < n; ++i) s += V[i * ldv + a] * V[i * ldv + b];
-            e = fmax(e, fabs(s - (a == b ? 1.0 : 0.0)));
-        }
-    return e;
 }
 
 /* angle between the unit vectors column a of X and column b of Y, up to sign: the chord
@@ -178,18 +125,18 @@ START_TEST(test_sym3_vs_dsyev)
             if (kind == 6) d[2] = 0;
             double Q[9];
             memcpy(Q, R, sizeof Q);
-            sym_from(Q, d, 3, A);
+            tu_sym_from(Q, d, 3, A);
         }
         memcpy(L, A, sizeof L);
         ck_assert_int_eq(cpose_sym3_eig(A, w, V), CPOSE_OK);
         ck_assert_int_eq(LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'V', 'L', 3, L, 3, wl), 0);
-        double nA = fmax(fro(A, 9), DBL_MIN);
+        double nA = fmax(tu_fro(A, 9), DBL_MIN);
         for (int i = 0; i < 3; ++i) {
             double e = fabs(w[i] - wl[i]) / nA;
             tu_worst_update(&ww, e);
             ck_assert_msg(e < 4e-15, "sym3 vs dsyev eigenvalue %g kind %d", e, kind);
         }
-        double r = residual(A, 3, w, NULL, V, 3), rl = residual(A, 3, wl, NULL, L, 3), o = orth_err(V, 3, 3, 3);
+        double r = residual(A, 3, w, NULL, V, 3), rl = residual(A, 3, wl, NULL, L, 3), o = tu_orth_err(V, 3, 3, 3);
         tu_worst_update(&wres, r);
         tu_worst_update(&wresl, rl);
         tu_worst_update(&wo, o);
@@ -235,7 +182,7 @@ START_TEST(test_sym_eig_vs_dsyev)
             for (int i = 0; i < n; ++i)
                 for (int j = 0; j <= i; ++j) A[i * n + j] = A[j * n + i] = tu_normal(&g);
         } else {
-            rand_orth(&g, n, Q);
+            tu_rand_orth(&g, n, Q);
             for (int i = 0; i < n; ++i) d[i] = tu_normal(&g);
             if (kind == 1)
                 for (int i = 0; i < n; ++i) d[i] = (i < n / 2) ? 1.0 : 1.0 + 1e-12 * i; /* cluster */
@@ -245,7 +192,7 @@ START_TEST(test_sym_eig_vs_dsyev)
                 for (int i = 0; i < n; ++i) d[i] = (double)(i % 2);                  /* repeated */
             if (kind == 4)
                 for (int i = 0; i < n; ++i) d[i] = 0.0;                              /* zero */
-            sym_from(Q, d, n, A);
+            tu_sym_from(Q, d, n, A);
             if (kind == 5) /* graded entries (not only eigenvalues) */
                 for (int i = 0; i < n; ++i)
                     for (int j = 0; j < n; ++j) A[i * n + j] *= pow(10.0, 4.0 * (i + j) / (2.0 * n) - 2.0) * 1e2;
@@ -253,14 +200,14 @@ START_TEST(test_sym_eig_vs_dsyev)
         memcpy(L, A, sizeof(double) * n * n);
         ck_assert_int_eq(cpose_sym_eig(A, n, w, V), CPOSE_OK);
         ck_assert_int_eq(LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'V', 'L', n, L, n, wl), 0);
-        double nA = fmax(fro(A, n * n), DBL_MIN);
+        double nA = fmax(tu_fro(A, n * n), DBL_MIN);
         for (int i = 0; i < n; ++i) {
             double e = fabs(w[i] - wl[i]) / nA;
             tu_worst_update(&ww, e);
             ck_assert_msg(e < 1e-14, "sym_eig vs dsyev %g n %d kind %d", e, n, kind);
         }
         double r = residual(A, n, w, NULL, V, n), rl = residual(A, n, wl, NULL, L, n);
-        double o = orth_err(V, n, n, n), ol = orth_err(L, n, n, n);
+        double o = tu_orth_err(V, n, n, n), ol = tu_orth_err(L, n, n, n);
         tu_worst_update(&wres, r);
         tu_worst_update(&wresl, rl);
         tu_worst_update(&wo, o);
@@ -342,7 +289,7 @@ START_TEST(test_svd_vs_dgesvd)
         /* LAPACK's V = VT^T */
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n; ++j) N[i * n + j] = VT[j * n + i];
-        double o = orth_err(V, n, n, n), ol = orth_err(N, n, n, n);
+        double o = tu_orth_err(V, n, n, n), ol = tu_orth_err(N, n, n, n);
         tu_worst_update(&wo, o);
         tu_worst_update(&wol, ol);
         ck_assert_msg(o < 2e-14, "V orth %g (lapack %g)", o, ol);
@@ -360,7 +307,7 @@ START_TEST(test_svd_vs_dgesvd)
         if (k > 0 && (kind == 1 || kind == 3 || m < n)) {
             double basis[256], sv[16];
             ck_assert_int_eq(cpose_nullspace(A, m, n, k, basis, sv), CPOSE_OK);
-            ck_assert(orth_err(basis, n, k, k) < 2e-14);
+            ck_assert(tu_orth_err(basis, n, k, k) < 2e-14);
             /* LAPACK null basis: the last k columns of V */
             double a = subspace_angle(basis, k, N + (n - k), n, n, k);
             /* the gap s_rank / s_max controls the angle: eps / (s_rank / s_max) */
@@ -418,7 +365,7 @@ START_TEST(test_lu_vs_dgetrf)
             int samepiv = 1;
             for (int i = 0; i < n; ++i) samepiv &= (piv[i] + 1 == lp[i]);
             if (samepiv) {
-                double mf = maxabs(L, n * n), e = 0.0;
+                double mf = tu_maxabs(L, n * n), e = 0.0;
                 for (int i = 0; i < n * n; ++i) e = fmax(e, fabs(F[i] - L[i]));
                 tu_worst_update(&wpiv, e / mf * rcl);
                 ck_assert_msg(e <= 1e-12 * mf / rcl, "LU factors differ %g", e / mf);
@@ -438,7 +385,7 @@ START_TEST(test_lu_vs_dgetrf)
         ck_assert_msg(ratio > 0.1 && ratio < 10.0, "rcond estimate %g vs dgecon %g", rc, rcl);
         ck_assert_int_eq(cpose_lu_solve(F, n, piv, x, 1), CPOSE_OK);
         ck_assert_int_eq(LAPACKE_dgetrs(LAPACK_ROW_MAJOR, 'N', n, 1, L, n, lp, xl, 1), 0);
-        double e = 0.0, nx = maxabs(xl, n);
+        double e = 0.0, nx = tu_maxabs(xl, n);
         for (int i = 0; i < n; ++i) e = fmax(e, fabs(x[i] - xl[i]));
         e = e / nx * rcl;
         tu_worst_update(&wx, e);
@@ -524,7 +471,7 @@ START_TEST(test_eig_vs_dgeev)
             ck_assert_int_eq(cpose_eig(A, n, wr2, wi2, NULL), CPOSE_OK);
             for (int k = 0; k < n; ++k) ck_assert(wr2[k] == wr[k] && wi2[k] == wi[k]);
         }
-        double nA = fmax(fro(A, n * n), DBL_MIN);
+        double nA = fmax(tu_fro(A, n * n), DBL_MIN);
         match(wr, wi, lr, li, n, err);
         for (int j = 0; j < n; ++j) {
             /* first-order bound: |d lambda| <= ||E|| / rcond_e with ||E|| ~ n eps ||A|| for both codes */
@@ -574,7 +521,7 @@ START_TEST(test_eig_vs_dgeev)
         }
         if (t % 2) { /* similarity by a random orthogonal matrix */
             double Q[256], T[256];
-            rand_orth(&g, k, Q);
+            tu_rand_orth(&g, k, Q);
             for (int i = 0; i < k; ++i)
                 for (int j = 0; j < k; ++j) {
                     double s = 0;
@@ -591,7 +538,7 @@ START_TEST(test_eig_vs_dgeev)
         memcpy(L, A, sizeof(double) * k * k);
         ck_assert_int_eq(cpose_eig(A, k, wr, wi, V), CPOSE_OK);
         ck_assert_int_eq(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', k, L, k, lr, li, VL, k, VR, k), 0);
-        double nA = fro(A, k * k), bound = pow(EPS * nA, 1.0 / k) * fmax(1.0, pow(nA, 1.0 - 1.0 / k));
+        double nA = tu_fro(A, k * k), bound = pow(EPS * nA, 1.0 / k) * fmax(1.0, pow(nA, 1.0 - 1.0 / k));
         double ours = 0.0, theirs = 0.0;
         for (int i = 0; i < k; ++i) {
             ours = fmax(ours, hypot(wr[i] - lam, wi[i]));
@@ -634,7 +581,7 @@ START_TEST(test_sym_eig_lapacke_backend)
             for (int j = 0; j <= i; ++j) A[i * n + j] = A[j * n + i] = tu_normal(&g);
         ck_assert_int_eq(cpose_sym_eig_lapacke(A, n, w, V), CPOSE_OK);
         ck_assert_int_eq(cpose_sym_eig(A, n, w2, V2), CPOSE_OK);
-        double nA = fro(A, n * n);
+        double nA = tu_fro(A, n * n);
         for (int i = 0; i < n; ++i) {
             tu_worst_update(&ww, fabs(w[i] - w2[i]) / nA);
             ck_assert(fabs(w[i] - w2[i]) < 1e-14 * nA);

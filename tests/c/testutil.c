@@ -84,6 +84,61 @@ double tu_max_abs_diff(const double *a, const double *b, int n)
     return m;
 }
 
+double tu_maxabs(const double *a, int n)
+{
+    double m = 0.0;
+    for (int i = 0; i < n; ++i) m = fmax(m, fabs(a[i]));
+    return m;
+}
+
+double tu_fro(const double *A, int n)
+{
+    double m = tu_maxabs(A, n), s = 0.0;
+    if (m == 0.0) return 0.0;
+    for (int i = 0; i < n; ++i) s += (A[i] / m) * (A[i] / m);
+    return m * sqrt(s);
+}
+
+/* Product of n Householder reflections of normal vectors. */
+void tu_rand_orth(tu_rng *g, int n, double *Q)
+{
+    for (int i = 0; i < n * n; ++i) Q[i] = (i % (n + 1) == 0) ? 1.0 : 0.0;
+    double v[32];
+    for (int r = 0; r < n; ++r) {
+        double s = 0.0;
+        for (int i = 0; i < n; ++i) { v[i] = tu_normal(g); s += v[i] * v[i]; }
+        if (s == 0.0) continue;
+        for (int i = 0; i < n; ++i) { /* Q <- Q (I - 2 v v^T / s) */
+            double d = 0.0;
+            for (int j = 0; j < n; ++j) d += Q[i * n + j] * v[j];
+            d *= 2.0 / s;
+            for (int j = 0; j < n; ++j) Q[i * n + j] -= d * v[j];
+        }
+    }
+}
+
+void tu_sym_from(const double *Q, const double *d, int n, double *A)
+{
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j <= i; ++j) {
+            double s = 0.0;
+            for (int k = 0; k < n; ++k) s += Q[i * n + k] * d[k] * Q[j * n + k];
+            A[i * n + j] = A[j * n + i] = s;
+        }
+}
+
+double tu_orth_err(const double *V, int n, int k, int ldv)
+{
+    double e = 0.0;
+    for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b) {
+            double s = 0.0;
+            for (int i = 0; i < n; ++i) s += V[i * ldv + a] * V[i * ldv + b];
+            e = fmax(e, fabs(s - (a == b ? 1.0 : 0.0)));
+        }
+    return e;
+}
+
 double tu_norm(const double *a, int n)
 {
     double s = 0;

@@ -18,6 +18,11 @@ void tu_rotation(tu_rng *g, double R[9]);     /* uniform on SO(3) */
 void tu_rotation_angle(tu_rng *g, double angle, double R[9]); /* random axis, given angle */
 
 double tu_max_abs_diff(const double *a, const double *b, int n);
+double tu_maxabs(const double *a, int n);                       /* max |a_i| */
+double tu_fro(const double *A, int n);                          /* 2-norm of n entries, no over/underflow */
+void tu_rand_orth(tu_rng *g, int n, double *Q);                 /* random n x n orthogonal (n <= 32) */
+void tu_sym_from(const double *Q, const double *d, int n, double *A); /* A = Q diag(d) Q^T */
+double tu_orth_err(const double *V, int n, int k, int ldv);     /* max |V^T V - I|, V n x k, row stride ldv */
 double tu_norm(const double *a, int n);
 
 /* Track and print the worst error of a named quantity (printed once by tu_report). */
