@@ -21,6 +21,8 @@
  *                          parallel (a free translation along them; two parallel rays of a generalized
  *                          camera are an ordinary, solved case),
  *                          lines that do not satisfy d·m = 0 to rounding
+ *   CPOSE_ERR_NO_CONVERGENCE the eigenvalue iteration of the CPOSE_GP3P_PEP14 route did not converge
+ *                          (seen only on inputs whose entries span hundreds of orders of magnitude)
  * Every returned pose satisfies the three incidences to a tolerance relative to the data scale.
  */
 #ifndef CPOSE_GP3P_H

@@ -157,6 +157,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint8_t nullsel = fz_u8(&in);
     int null_arg = nullsel < 4 ? 1 + nullsel % 4 : 0; /* which pointer is NULL (1..4), 0: none */
     static const int documented[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, 0};
+    /* the PEP14 route may also report a failed eigenvalue iteration (gp3p.h) */
+    static const int documented_pep14[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE,
+                                           CPOSE_ERR_NO_CONVERGENCE, 0};
 
     if (sel == 8) { /* P3P */
         fill_instance(&in, mode, &seed, &I, 1);
@@ -223,7 +226,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         r = cpose_gp3p_rays(a, null_arg == 2 ? NULL : I.o, null_arg == 3 ? NULL : I.d, flags, out);
     }
-    fz_check_ret(r, 0, 8, documented);
+    fz_check_ret(r, 0, 8, (sel != 7 && (flags & CPOSE_GP3P_PEP14)) ? documented_pep14 : documented);
     if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL argument %d gave %d", null_arg, r); return 0; }
     int fin = fz_finite(I.pw, 9) && fz_finite(I.d, 9) && (sel == 0 ? fz_finite(I.m, 9) : fz_finite(I.o, 9));
     if (sel == 7) { /* bad flags must fail; INVALID_ARG is documented, another error (the data are bad
