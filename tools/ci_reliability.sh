@@ -5,15 +5,18 @@
 #       extension (the interpreter itself is not instrumented, so libasan is LD_PRELOADed and leak
 #       detection is off for the Python process: CPython's own allocations are not leaks of cpose);
 #   (b) valgrind memcheck (--error-exitcode=99 --exit-on-first-error=yes) over every Check executable
-#       of an uninstrumented build; an executable that outlives the per-executable cap is stopped
-#       there (no error up to that point; the uncapped run is recorded in
-#       tools/bench/results/reliability.md), set CPOSE_VALGRIND_CAP=0 for no cap;
+#       of an uninstrumented build, each run to the end: memcheck is ~50x slower, so the randomised
+#       tests run on CPOSE_TEST_TRIALS_SCALE (default 0.05) of their trials (at least 200 each,
+#       tests/c/testutil.h: tu_trials) and the thread test on CPOSE_THREAD_CALLS (default 400) calls
+#       per thread; set CPOSE_TEST_TRIALS_SCALE=1 for the full counts. An executable that outlives
+#       CPOSE_VALGRIND_CAP seconds (default 300, 0 = none) fails the stage;
 #   (c) the symbol check (no heap, no I/O, and no writable global data in the core objects);
 #   (d) the short fuzz run: every libFuzzer harness for CPOSE_FUZZ_SECONDS (default 30) s, after
 #       replaying the recorded findings in tests/fuzz/regressions.
 # Usage: tools/ci_reliability.sh            (all stages)
 #        tools/ci_reliability.sh asan valgrind symbols fuzz   (a subset, in this order)
-# Environment: CPOSE_VALGRIND_CAP (s, default 30), CPOSE_FUZZ_SECONDS (default 30), JOBS.
+# Environment: CPOSE_VALGRIND_CAP (s, default 300), CPOSE_TEST_TRIALS_SCALE (valgrind stage, default
+# 0.05), CPOSE_THREAD_CALLS (valgrind stage, default 400), CPOSE_FUZZ_SECONDS (default 30), JOBS.
 # Build directories: build-reliability/{asan,release,fuzz,pyasan}. Exit status: number of failed stages.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,7 +24,9 @@ cd "$ROOT"
 JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 PY="${CPOSE_PYTHON:-$ROOT/.venv/bin/python}"
 OUT="$ROOT/build-reliability"
-CAP="${CPOSE_VALGRIND_CAP:-30}"
+CAP="${CPOSE_VALGRIND_CAP:-300}"
+VG_SCALE="${CPOSE_TEST_TRIALS_SCALE:-0.05}"
+VG_THREAD_CALLS="${CPOSE_THREAD_CALLS:-400}"
 FUZZ_SECONDS="${CPOSE_FUZZ_SECONDS:-30}"
 STAGES="${*:-asan valgrind symbols fuzz}"
 mkdir -p "$OUT"
@@ -80,7 +85,7 @@ asan)
   stamp
   ;;
 valgrind)
-  echo "== (b) valgrind memcheck over every Check executable (cap ${CAP}s each, 0 = none)"
+  echo "== (b) valgrind memcheck over every Check executable, to the end (trials x ${VG_SCALE}, cap ${CAP}s each)"
   if ! command -v valgrind >/dev/null; then echo "   FAIL: valgrind not installed"; failed=$((failed + 1)); continue; fi
   # An uninstrumented build with debug info: reuse the main build when run_tests.sh made one.
   if [ -f build/CMakeCache.txt ] && grep -q 'CPOSE_SANITIZE:BOOL=OFF' build/CMakeCache.txt; then VB=build; else VB="$OUT/release"; fi
@@ -94,14 +99,17 @@ valgrind)
     local to=()
     [ "$CAP" != 0 ] && to=(timeout -k 5 -s TERM "$CAP")
     # memcheck errors exit with 99 (the suite's own failures exit with 1); CK_FORK=no: one process.
-    CK_FORK=no CPOSE_SOURCE_DIR="$ROOT" "${to[@]}" valgrind --tool=memcheck --error-exitcode=99 --exit-on-first-error=yes \
+    local t0=$SECONDS
+    CK_FORK=no CPOSE_SOURCE_DIR="$ROOT" CPOSE_TEST_TRIALS_SCALE="$VG_SCALE" CPOSE_THREAD_CALLS="$VG_THREAD_CALLS" \
+      "${to[@]}" valgrind --tool=memcheck --error-exitcode=99 --exit-on-first-error=yes \
       --track-origins=yes --leak-check=full --errors-for-leak-kinds=definite --show-leak-kinds=definite \
       "$exe" >"$log" 2>&1
     rc=$?
     case $rc in
-      0) echo "   $name: complete, 0 memcheck errors";;
-      1) echo "   $name: complete, 0 memcheck errors (the suite itself reports failures: see ctest)";;
-      124|137|143) echo "   $name: 0 memcheck errors in the first ${CAP}s (stopped at the cap)";;
+      0) echo "   $name: complete, 0 memcheck errors ($((SECONDS - t0)) s; $(grep -o '[0-9]*%: Checks: [0-9]*' "$log" | head -1))";;
+      1) echo "   FAIL $name: 0 memcheck errors, but the suite itself reports failures under memcheck (log $log)"
+         grep -m5 ':[FE]:' "$log"; return 1;;
+      124|137|143) echo "   FAIL $name: did not finish within ${CAP}s under memcheck (log $log)"; return 1;;
       *) echo "   FAIL $name: memcheck rc $rc (log $log)"; grep -m5 -A6 '==[0-9]*== [A-Z][a-z]' "$log" | grep -v 'Memcheck\|Copyright\|Using Valgrind\|Command' | head -14; return 1;;
     esac
   }

@@ -24,5 +24,5 @@ total=$(grep -c '^[0-9]*/[0-9]* Testing: ' "$log" || true)
 failed_tests=$(grep -c '^Test Failed\|Test Failed' "$log" || true)
 
 echo "== reliability stage (tools/ci_reliability.sh)"
-CPOSE_VALGRIND_CAP="${CPOSE_VALGRIND_CAP:-10}" tools/ci_reliability.sh   # 10 s of memcheck per executable keeps CI near 10 min
+tools/ci_reliability.sh   # memcheck runs every Check executable to the end on 5 % of the trials
 echo "ctest: $((total - failed_tests)) passed, $failed_tests failed"

@@ -63,7 +63,9 @@ int cpose__relpose_cheirality(const double R[9], const double t[3], const double
     int k = 0;
     for (int j = 1; j < 4; ++j)
         if (cnt[j] > cnt[k]) k = j;
-    if ((k < 2 ? pa : pb) == 0) return CPOSE_ERR_DEGENERATE;
+    /* No parallax under one of the two rotations means x2 ~ R x1 for every point: pure-rotation data
+     * (E = [t]x R for any t), whichever branch the E at hand favours. */
+    if (pa == 0 || pb == 0) return CPOSE_ERR_DEGENERATE;
     const double *Rb = k < 2 ? R : R2;
     double sg = (k & 1) ? -1.0 : 1.0;
     for (int i = 0; i < 9; ++i) best->R[i] = Rb[i];

@@ -78,7 +78,7 @@ START_TEST(test_dlt_vs_dgesvd)
     tu_seed(&g, 201);
     static double x1[3 * 200], x2[3 * 200];
     tu_worst w = { "DLT vs dgesvd oracle (noisy, n = 4..200)", 0, 0 };
-    for (int it = 0; it < 3000; ++it) {
+    for (int it = 0, nit = tu_trials(3000); it < nit; ++it) {
         int n = (it % 4 == 0) ? 4 : 5 + (int)(tu_uniform(&g) * 195);
         double Ht[9];
         for (int k = 0; k < 9; ++k) Ht[k] = (k % 4 == 0 ? 1.0 : 0.0) + 0.3 * tu_normal(&g);
@@ -113,7 +113,7 @@ START_TEST(test_decompose_singular_values_vs_dgesvd)
     tu_rng g;
     tu_seed(&g, 202);
     tu_worst ws = { "decompose: sigma_i(R + t n^T) vs dgesvd, x eps s1/s2", 0, 0 };
-    for (int it = 0; it < 20000; ++it) {
+    for (int it = 0, nit = tu_trials(20000); it < nit; ++it) {
         double R[9], n[3], u[3], td[3], H[9];
         tu_rotation_angle(&g, PI * tu_uniform(&g), R);
         tu_unit3(&g, n);

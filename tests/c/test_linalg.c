@@ -95,7 +95,7 @@ START_TEST(test_mat3_inv)
     tu_worst w = { "mat3_inv |A A^-1 - I| / cond_F(A)", 0, 0 };
     tu_rng g;
     tu_seed(&g, 12);
-    for (int t = 0; t < 20000; ++t) {
+    for (int t = 0, nt = tu_trials(20000); t < nt; ++t) {
         double A[9], Ai[9], P[9];
         double sc = pow(10.0, tu_range(&g, -100, 100));
         for (int i = 0; i < 9; ++i) A[i] = tu_normal(&g) * sc;
@@ -126,7 +126,7 @@ START_TEST(test_rotation_checks)
     tu_rng g;
     tu_seed(&g, 13);
     tu_worst wa = { "rotation_angle abs error / max(angle, 1) (1e-12..pi)", 0, 0 };
-    for (int t = 0; t < 20000; ++t) {
+    for (int t = 0, nt = tu_trials(20000); t < nt; ++t) {
         double R1[9], dR[9], R2[9];
         tu_rotation(&g, R1);
         ck_assert(cpose_mat3_is_rotation(R1, 1e-14));
@@ -158,7 +158,7 @@ START_TEST(test_nearest_rotation)
     tu_rng g;
     tu_seed(&g, 14);
     tu_worst w = { "nearest_rotation(R S) angle to R", 0, 0 };
-    for (int t = 0; t < 20000; ++t) {
+    for (int t = 0, nt = tu_trials(20000); t < nt; ++t) {
         double R[9], B[9], S[9], M[9], R2[9];
         tu_rotation(&g, R);
         for (int i = 0; i < 9; ++i) B[i] = tu_normal(&g);
@@ -209,7 +209,7 @@ START_TEST(test_kabsch)
     tu_seed(&g, 15);
     tu_worst wr = { "kabsch rotation angle (exact data, 3..10 pts)", 0, 0 };
     tu_worst wt = { "kabsch |t - t_true| / scene", 0, 0 };
-    for (int t = 0; t < 5000; ++t) {
+    for (int t = 0, nt = tu_trials(5000); t < nt; ++t) {
         size_t n = 3 + (size_t)(t % 8);
         double P[30], Q[30], R[9], tt[3], R2[9], t2[3];
         tu_rotation(&g, R);
@@ -251,7 +251,7 @@ START_TEST(test_kabsch)
         cpose_mat3_vec(R, P + 3 * i, y);
         for (int k = 0; k < 3; ++k) best += (Q[3 * i + k] - y[k] - tt[k]) * (Q[3 * i + k] - y[k] - tt[k]);
     }
-    for (int trial = 0; trial < 200; ++trial) {
+    for (int trial = 0, ntrial = tu_trials(200); trial < ntrial; ++trial) {
         double dR[9], R2[9], c2 = 0, pc[3] = { 0 }, qc[3] = { 0 }, t2[3];
         tu_rotation_angle(&g, 1e-3, dR);
         cpose_mat3_mul(dR, R, R2);
@@ -311,7 +311,7 @@ START_TEST(test_sym3_eig)
     tu_worst wres = { "sym3_eig residual / ||A||", 0, 0 };
     tu_worst wo = { "sym3_eig |V^T V - I|", 0, 0 };
     tu_worst ww = { "sym3_eig |w - w_true| / ||A|| (constructed)", 0, 0 };
-    for (int t = 0; t < 60000; ++t) {
+    for (int t = 0, nt = tu_trials(60000); t < nt; ++t) {
         double R[9], d[3], A[9];
         tu_rotation(&g, R);
         for (int i = 0; i < 3; ++i) d[i] = tu_normal(&g);
@@ -370,7 +370,7 @@ START_TEST(test_sym_eig)
     tu_worst wo = { "sym_eig |V^T V - I|", 0, 0 };
     tu_worst ww = { "sym_eig |w - w_true| / ||A||_2 (constructed)", 0, 0 };
     double Q[1024], A[1024], V[1024], d[32], w[32];
-    for (int t = 0; t < 3000; ++t) {
+    for (int t = 0, nt = tu_trials(3000); t < nt; ++t) {
         int n = 1 + t % 32;
         tu_rand_orth(&g, n, Q);
         for (int i = 0; i < n; ++i) d[i] = tu_normal(&g);
@@ -433,7 +433,7 @@ START_TEST(test_svd_nullspace)
     tu_worst wn = { "nullspace ||A N|| / ||A|| (9x10, rank 6..9)", 0, 0 };
     tu_worst wno = { "nullspace |N^T N - I|", 0, 0 };
     double U[1024], W[256], A[512], s[16], V[256], st[16];
-    for (int t = 0; t < 4000; ++t) {
+    for (int t = 0, nt = tu_trials(4000); t < nt; ++t) {
         int m = 1 + (int)(tu_next(&g) % 32), n = 1 + (int)(tu_next(&g) % 16);
         int r = m < n ? m : n;
         tu_rand_orth(&g, m, U);
@@ -473,7 +473,7 @@ START_TEST(test_svd_nullspace)
         }
     }
     /* the gP3P shape: 9 x 10 with a 4-dimensional null space (rank 6) or generic rank 9 */
-    for (int t = 0; t < 4000; ++t) {
+    for (int t = 0, nt = tu_trials(4000); t < nt; ++t) {
         int rank = 6 + t % 4, k = 10 - rank;
         double B[90], C[100], N[40], sv[10];
         for (int i = 0; i < 9 * rank; ++i) B[i] = tu_normal(&g);
@@ -533,7 +533,7 @@ START_TEST(test_lu)
     double A[256], LU[256], X[256], Ainv[256];
     int piv[16];
     double min_ratio = 1e300, max_ratio = 0.0;
-    for (int t = 0; t < 6000; ++t) {
+    for (int t = 0, nt = tu_trials(6000); t < nt; ++t) {
         int n = 1 + t % 16;
         for (int i = 0; i < n * n; ++i) A[i] = tu_normal(&g);
         if (t % 3 == 1) /* graded rows and columns */
@@ -666,7 +666,7 @@ START_TEST(test_eig)
     tu_worst wev = { "eig |lambda - lambda_true| * s / ||A|| (X D X^-1)", 0, 0 };
     double A[256], X[256], Xi[256], D[256], T[256], V[256], wr[16], wi[16], tr[16], ti[16];
     int piv[16];
-    for (int t = 0; t < 3000; ++t) {
+    for (int t = 0, nt = tu_trials(3000); t < nt; ++t) {
         int n = 1 + t % 16;
         /* A = X D X^-1, D block diagonal with real eigenvalues and complex 2x2 blocks */
         memset(D, 0, sizeof(double) * n * n);

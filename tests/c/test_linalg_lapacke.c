@@ -108,7 +108,7 @@ START_TEST(test_sym3_vs_dsyev)
     tu_worst wresl = { "sym3_eig residual / ||A|| (dsyev, for scale)", 0, 0 };
     tu_worst wo = { "sym3_eig |V^T V - I|", 0, 0 };
     tu_worst wang = { "sym3_eig eigvec angle vs dsyev * gap/||A||", 0, 0 };
-    for (int t = 0; t < 40000; ++t) {
+    for (int t = 0, nt = tu_trials(40000); t < nt; ++t) {
         double A[9], L[9], w[3], wl[3], V[9], R[9], d[3];
         int kind = t % 8;
         if (kind == 0) {
@@ -176,7 +176,7 @@ START_TEST(test_sym_eig_vs_dsyev)
     tu_worst wang = { "sym_eig eigvec angle vs dsyev * gap/||A||", 0, 0 };
     static double A[1024], L[1024], V[1024], Q[1024];
     double w[32], wl[32], d[32];
-    for (int t = 0; t < 4000; ++t) {
+    for (int t = 0, nt = tu_trials(4000); t < nt; ++t) {
         int n = 1 + t % 32, kind = (t / 32) % 6;
         if (kind == 0) {
             for (int i = 0; i < n; ++i)
@@ -251,7 +251,7 @@ START_TEST(test_svd_vs_dgesvd)
     tu_worst wn9 = { "nullspace 9x10 subspace angle vs dgesvd (rank 6)", 0, 0 };
     static double A[512], L[512], U[1024], VT[256], V[256], B[512], C[512], N[256];
     double s[16], sl[32], sup[32];
-    for (int t = 0; t < 8000; ++t) {
+    for (int t = 0, nt = tu_trials(8000); t < nt; ++t) {
         int m, n, rank;
         int kind = t % 4;
         if (kind == 3) { m = 9; n = 10; rank = 6; }
@@ -340,7 +340,7 @@ START_TEST(test_lu_vs_dgetrf)
     double A[256], F[256], L[256], b[16], x[16], xl[16];
     int piv[16], lp[16];
     int agree_singular = 0, total = 0;
-    for (int t = 0; t < 8000; ++t) {
+    for (int t = 0, nt = tu_trials(8000); t < nt; ++t) {
         int n = 1 + t % 16, kind = (t / 16) % 4;
         for (int i = 0; i < n * n; ++i) A[i] = tu_normal(&g);
         if (kind == 1) /* graded 1e-8..1e8 */
@@ -437,7 +437,7 @@ START_TEST(test_eig_vs_dgeev)
     static double A[256], L[256], V[256], VL[256], VR[256], VB[256];
     double wr[16], wi[16], lr[16], li[16], scale[16], rconde[16], rcondv[16], err[16], abnrm;
     lapack_int ilo, ihi;
-    for (int t = 0; t < 8000; ++t) {
+    for (int t = 0, nt = tu_trials(8000); t < nt; ++t) {
         int n = 1 + t % 16, kind = (t / 16) % 6;
         if (kind == 5) n = 14;
         for (int i = 0; i < n * n; ++i) A[i] = tu_normal(&g);
@@ -511,7 +511,7 @@ START_TEST(test_eig_vs_dgeev)
         }
     }
     /* Jordan blocks J_k(lambda) (defective): eigenvalue error ~ (eps ||J||)^(1/k) */
-    for (int t = 0; t < 200; ++t) {
+    for (int t = 0, nt = tu_trials(200); t < nt; ++t) {
         int k = 1 + t % 16;
         double lam = tu_normal(&g);
         memset(A, 0, sizeof(double) * k * k);
@@ -575,7 +575,7 @@ START_TEST(test_sym_eig_lapacke_backend)
     tu_worst ww = { "sym_eig_lapacke vs cpose_sym_eig |w - w'| / ||A||_F", 0, 0 };
     static double A[1024], V[1024], V2[1024];
     double w[32], w2[32];
-    for (int t = 0; t < 500; ++t) {
+    for (int t = 0, nt = tu_trials(500); t < nt; ++t) {
         int n = 1 + t % 32;
         for (int i = 0; i < n; ++i)
             for (int j = 0; j <= i; ++j) A[i * n + j] = A[j * n + i] = tu_normal(&g);

@@ -108,7 +108,7 @@ START_TEST(test_8pt_vs_stacked_svd)
     tu_seed(&g, 12);
     static scene s;
     tu_worst w = { "8pt e vs SVD of stacked A (noisy)", 0, 0 }, w8 = { "rank test s8 estimate / s8 (factor)", 0, 0 };
-    for (int k = 0; k < 200; ++k) {
+    for (int k = 0, nk = tu_trials(200); k < nk; ++k) {
         size_t n = 8 + (size_t)(k % 25);
         make_scene(&g, n, 2e-3, &s);
         if (k % 4 == 3) /* no epipolar geometry at all: s9 ~ s8, exercises the slow-convergence fallback */
@@ -152,7 +152,7 @@ START_TEST(test_7pt_nullspace_vs_svd)
     tu_seed(&g, 21);
     static scene s;
     tu_worst w = { "7pt null space vs Jacobi SVD (sin angle x gap/s1)", 0, 0 };
-    for (int k = 0; k < 300; ++k) {
+    for (int k = 0, nk = tu_trials(300); k < nk; ++k) {
         make_scene(&g, 7, k % 3 == 0 ? 0.0 : 3e-3, &s);
         if (k % 5 == 4)
             for (int i = 0; i < 7; ++i) s.x2[3 * i] = tu_range(&g, -0.5, 0.5); /* no geometry */
@@ -194,7 +194,7 @@ START_TEST(test_8pt_noise_free)
     tu_worst we = { "8pt |E - E_true| noise-free", 0, 0 }, wr = { "LIN rotation error (rad)", 0, 0 };
     tu_worst wt = { "LIN translation error", 0, 0 };
     const size_t ns[] = { 8, 9, 12, 50, 1000 };
-    for (int k = 0; k < 250; ++k) {
+    for (int k = 0, nk = tu_trials(250); k < nk; ++k) {
         make_scene(&g, ns[k % 5], 0.0, &s);
         double E[9], Et[9];
         ck_assert_int_eq(cpose_essential_8pt(s.x1, s.x2, s.n, E), 1);
@@ -229,7 +229,7 @@ START_TEST(test_7pt_noise_free)
     static scene s;
     tu_worst we = { "7pt best |E - E_true| noise-free", 0, 0 }, wr = { "7pt rotation error (both rules)", 0, 0 };
     int hist[4] = { 0, 0, 0, 0 };
-    for (int k = 0; k < 300; ++k) {
+    for (int k = 0, nk = tu_trials(300); k < nk; ++k) {
         make_scene(&g, 7, 0.0, &s);
         double E[3][9], Et[9];
         int m = cpose_essential_7pt(s.x1, s.x2, E);
@@ -267,7 +267,7 @@ START_TEST(test_cheirality_four_cases)
     tu_rng g;
     tu_seed(&g, 15);
     static scene s;
-    for (int k = 0; k < 100; ++k) {
+    for (int k = 0, nk = tu_trials(100); k < nk; ++k) {
         make_scene(&g, 20, 0.0, &s);
         double Rt[9], R2[9];
         for (int i = 0; i < 3; ++i)
@@ -310,7 +310,7 @@ START_TEST(test_emmg_noise_free)
     static scene s;
     tu_worst wr = { "EMMG rotation error noise-free", 0, 0 }, wt = { "EMMG translation error noise-free", 0, 0 };
     long its = 0;
-    for (int k = 0; k < 200; ++k) {
+    for (int k = 0, nk = tu_trials(200); k < nk; ++k) {
         make_scene(&g, (size_t)(7 + k % 30), 0.0, &s);
         cpose_pose init;
         double dR[9];
@@ -342,7 +342,7 @@ START_TEST(test_emmg_stationary)
     tu_worst wg = { "EMMG |grad| / (|J| sqrt(eta))", 0, 0 };
     long its = 0;
     int cnt = 0, nosol = 0;
-    for (int k = 0; k < 300; ++k) {
+    for (int k = 0, nk = tu_trials(300); k < nk; ++k) {
         double noise = k % 3 == 0 ? 1e-2 : (k % 3 == 1 ? 1e-3 : 1e-5);
         make_scene(&g, (size_t)(7 + k % 40), noise, &s);
         cpose_relpose_result lin, res;
@@ -380,7 +380,7 @@ START_TEST(test_emmg_stationary)
             ck_assert_double_ge(cpose__relpose_cost_sqrt(Rd, En), eta * (1 - 1e-10));
         }
     }
-    ck_assert_int_gt(cnt, 250);
+    ck_assert_int_gt(cnt, tu_trials(300) * 5 / 6);
     printf("EMMG noisy mean iterations %.1f over %d (no majority in front: %d)\n", (double)its / cnt, cnt, nosol);
     ck_assert_int_le(nosol, 10);
     tu_worst_report(&wg);
@@ -465,6 +465,17 @@ START_TEST(test_bad_input)
     ck_assert_int_ne(res.status, CPOSE_OK);
     cpose__essential_from_pose(s.R, init.t, E);
     ck_assert_int_eq(cpose_relpose_from_essential(E, b.x1, b.x2, 20, &p), CPOSE_ERR_DEGENERATE);
+    /* the same E reached through the twisted rotation R_pi(t) R (the branch the SVD may return
+     * first), and E's of other directions t: zero parallax under one candidate is still DEGENERATE */
+    for (int k = 0; k < 20; ++k) {
+        double u[3], Rt[9], Rtw[9];
+        tu_unit3(&g, u);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) Rt[3 * i + j] = 2.0 * u[i] * u[j] - (i == j ? 1.0 : 0.0);
+        cpose_mat3_mul(Rt, s.R, Rtw);
+        cpose__essential_from_pose(k % 2 ? Rtw : s.R, u, E);
+        ck_assert_int_eq(cpose_relpose_from_essential(E, b.x1, b.x2, 20, &p), CPOSE_ERR_DEGENERATE);
+    }
     /* rank-deficient data: a planar scene leaves a 3-dimensional null space for 8 points and more */
     b = s;
     for (size_t i = 0; i < 20; ++i) {
@@ -490,7 +501,7 @@ START_TEST(test_no_majority_in_front)
     tu_seed(&g, 20);
     static scene s;
     int nosol = 0;
-    for (int k = 0; k < 60; ++k) {
+    for (int k = 0, nk = tu_trials(60); k < nk; ++k) {
         size_t n = k % 3 == 0 ? 7 : 12;
         make_scene(&g, n, 0.0, &s);
         /* the opposite ray direction in view 2: same image points, every point "behind" camera 2 */

@@ -44,7 +44,7 @@ START_TEST(test_8pt_vs_dgesvd)
     tu_worst w = { "8pt null vector vs LAPACKE dgesvd (x gap/s1)", 0, 0 };
     tu_worst we = { "8pt E vs LAPACKE projection (x gap/s1)", 0, 0 };
     const size_t ns[] = { 8, 9, 13, 60, 400, 3000 };
-    for (int k = 0; k < 120; ++k) {
+    for (int k = 0, nk = tu_trials(120); k < nk; ++k) {
         size_t n = ns[k % 6];
         double noise = (k % 3 == 0) ? 0.0 : (k % 3 == 1 ? 1e-3 : 1e-2);
         double *x1 = malloc(3 * n * sizeof *x1), *x2 = malloc(3 * n * sizeof *x2), *A = malloc(9 * n * sizeof *A);
@@ -86,7 +86,7 @@ START_TEST(test_7pt_nullspace_vs_dgesvd)
 {
     tu_rng g;
     tu_seed(&g, 32);
-    for (int k = 0; k < 100; ++k) {
+    for (int k = 0, nk = tu_trials(100); k < nk; ++k) {
         double x1[21], x2[21], A[63], s[7], Vt[81], superb[8];
         scene(&g, 7, 0.0, x1, x2);
         for (int i = 0; i < 7; ++i)

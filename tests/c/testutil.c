@@ -158,6 +158,17 @@ void tu_worst_report(const tu_worst *w)
     fflush(stdout);
 }
 
+int tu_trials(int n)
+{
+    const char *e = getenv("CPOSE_TEST_TRIALS_SCALE");
+    if (!e || !*e) return n;
+    double f = strtod(e, NULL);
+    if (!(f > 0.0) || f >= 1.0) return n;
+    int floor_n = n < 200 ? n : 200;
+    int m = (int)(f * (double)n + 0.5);
+    return m < floor_n ? floor_n : m;
+}
+
 int tu_run_suite(Suite *s)
 {
     SRunner *sr = srunner_create(s);

@@ -30,6 +30,12 @@ typedef struct { const char *name; double worst; long count; } tu_worst;
 void tu_worst_update(tu_worst *w, double err);
 void tu_worst_report(const tu_worst *w);
 
+/* Trial count of a randomised test: n, scaled by the environment variable CPOSE_TEST_TRIALS_SCALE
+ * (a factor in (0, 1], default 1) so that slow runners (valgrind memcheck, ~50x slower) can run
+ * every executable to the end on fewer instances. Never fewer than min(n, 200) trials: a test's
+ * statistics stay meaningful, and the seeds of the first trials are the same as in the full run. */
+int tu_trials(int n);
+
 /* Run a suite and return the process exit code (0 when all tests pass). */
 int tu_run_suite(Suite *s);
 
