@@ -5,6 +5,7 @@
  * normal angle * min(1, |t0/d|). */
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "testutil.h"
@@ -141,6 +142,7 @@ START_TEST(test_decompose_random_nopts)
             tu_worst_update(&wr, r);
             ck_assert_msg(r < 1e-13, "recompose %.3e", r);
             /* ordering contract: out[0..1] have n_z >= 0, out[2..3] are their (-t/d, -n) twins */
+            for (int j = 0; j < 4; ++j) ck_assert_int_eq(m[j].ambiguous, 0); /* only set with points */
             for (int j = 0; j < 2; ++j) {
                 ck_assert(m[j].normal[2] >= 0.0);
                 ck_assert(tu_max_abs_diff(m[j].R, m[j + 2].R, 9) == 0.0);
@@ -326,6 +328,184 @@ START_TEST(test_decompose_points_majority_and_none)
 }
 END_TEST
 
+/* ---- the two-fold ambiguity ------------------------------------------------------------------- */
+
+/* Two pinhole cameras looking at a common point of the plane Z = 0 (both on the same side, like a
+ * chessboard seen twice), 30 points in the common field of view (|u| < 0.6, |v| < 0.45) with an
+ * off-plane relief Z in [-relief, relief] and image noise sigma. Returns the true motion view 1 ->
+ * view 2 and the plane (n, d) in view-1 coordinates. */
+typedef struct {
+    double R[9], t[3], n[3], d, x1[90], x2[90];
+} twoview;
+
+static void look_at(tu_rng *g, const double C[3], const double P[3], double R[9], double t[3])
+{
+    double z[3] = { P[0] - C[0], P[1] - C[1], P[2] - C[2] }, up[3], x[3], y[3], RC[3];
+    double nz = cpose_vec3_norm(z);
+    for (int k = 0; k < 3; ++k) z[k] /= nz;
+    tu_unit3(g, up);
+    cpose_vec3_cross(up, z, x);
+    double nx = cpose_vec3_norm(x);
+    for (int k = 0; k < 3; ++k) x[k] /= nx;
+    cpose_vec3_cross(z, x, y);
+    for (int k = 0; k < 3; ++k) {
+        R[k] = x[k];
+        R[3 + k] = y[k];
+        R[6 + k] = z[k];
+    }
+    cpose_mat3_vec(R, C, RC);
+    for (int k = 0; k < 3; ++k) t[k] = -RC[k];
+}
+
+static int twoview_make(tu_rng *g, twoview *V, double relief, double sigma)
+{
+    double C[2][3], Rw[2][9], tw[2][3], P0[3] = { 0.2 * tu_normal(g), 0.2 * tu_normal(g), 0 };
+    for (int c = 0; c < 2; ++c) {
+        double h = tu_range(g, 2, 5), th = tu_range(g, 0, 1), ph = tu_range(g, 0, 2 * PI);
+        C[c][0] = h * tan(th) * cos(ph);
+        C[c][1] = h * tan(th) * sin(ph);
+        C[c][2] = h;
+        look_at(g, C[c], P0, Rw[c], tw[c]);
+    }
+    int m = 0;
+    for (int tries = 0; m < 30 && tries < 20000; ++tries) {
+        double X[3] = { tu_range(g, -1, 1), tu_range(g, -1, 1), relief * tu_range(g, -1, 1) }, Y[2][3];
+        for (int c = 0; c < 2; ++c) {
+            cpose_mat3_vec(Rw[c], X, Y[c]);
+            for (int k = 0; k < 3; ++k) Y[c][k] += tw[c][k];
+        }
+        if (Y[0][2] < 0.1 || Y[1][2] < 0.1) continue;
+        double u1 = Y[0][0] / Y[0][2], v1 = Y[0][1] / Y[0][2], u2 = Y[1][0] / Y[1][2], v2 = Y[1][1] / Y[1][2];
+        if (fabs(u1) > 0.6 || fabs(v1) > 0.45 || fabs(u2) > 0.6 || fabs(v2) > 0.45) continue;
+        double *a = V->x1 + 3 * m, *b = V->x2 + 3 * m;
+        a[0] = u1 + sigma * tu_normal(g); a[1] = v1 + sigma * tu_normal(g); a[2] = 1;
+        b[0] = u2 + sigma * tu_normal(g); b[1] = v2 + sigma * tu_normal(g); b[2] = 1;
+        ++m;
+    }
+    if (m < 30) return 0;
+    double Rt[3];
+    cpose_mat3_mul_nt(Rw[1], Rw[0], V->R);
+    cpose_mat3_vec(V->R, tw[0], Rt);
+    for (int k = 0; k < 3; ++k) {
+        V->t[k] = tw[1][k] - Rt[k];
+        V->n[k] = Rw[0][3 * k + 2]; /* world e3 in view 1 */
+    }
+    V->d = cpose_vec3_dot(V->n, tw[0]);
+    if (V->d < 0) {
+        V->d = -V->d;
+        for (int k = 0; k < 3; ++k) V->n[k] = -V->n[k];
+    }
+    return 1;
+}
+
+/* Exactly planar, noise-free points: whenever two solutions come back, both are flagged, both keep
+ * every point in front, and the two views cannot tell them apart: each reproduces every pair exactly
+ * (x2 ~ H x1), its triangulated points lie on its plane, and its epipolar constraint holds to
+ * rounding. A single solution is never flagged. */
+START_TEST(test_decompose_ambiguity_planar_is_exact)
+{
+    tu_rng g;
+    tu_seed(&g, 118);
+    int namb = 0, nsingle = 0, ntrue_first = 0;
+    tu_worst we = { "ambiguous pair, planar: |x2^T [t]x R x1| / (|x1| |x2| |t|), both", 0, 0 };
+    tu_worst wp = { "ambiguous pair, planar: |n^T X - d| / max(d, |X|), triangulated", 0, 0 };
+    for (int it = 0; it < 3000; ++it) {
+        twoview V;
+        if (!twoview_make(&g, &V, 0.0, 0.0)) continue;
+        double H[9], td[3];
+        for (int k = 0; k < 3; ++k) td[k] = V.t[k] / V.d;
+        mat_from_motion(V.R, td, V.n, tu_range(&g, -3, 3), H);
+        cpose_homography_motion m[4];
+        int k = cpose_homography_decompose(H, V.x1, V.x2, 30, m);
+        ck_assert(k == 1 || k == 2);
+        scene S;
+        memcpy(S.R, V.R, sizeof S.R);
+        memcpy(S.t, V.t, sizeof S.t);
+        memcpy(S.n, V.n, sizeof S.n);
+        S.d = V.d;
+        ck_assert(best_err(&S, m, k) < 1e-9);
+        if (k == 1) {
+            ck_assert_int_eq(m[0].ambiguous, 0);
+            ++nsingle;
+            continue;
+        }
+        ++namb;
+        ntrue_first += motion_err(&S, &m[0]) < 1e-9;
+        /* rounding does not decide the order: any scale and sign of H gives the same one */
+        double H2[9], c = (it & 1 ? -1.0 : 1.0) * pow(10.0, tu_range(&g, -100, 100));
+        for (int q = 0; q < 9; ++q) H2[q] = c * H[q];
+        cpose_homography_motion m2[4];
+        ck_assert_int_eq(cpose_homography_decompose(H2, V.x1, V.x2, 30, m2), 2);
+        for (int j = 0; j < 2; ++j) ck_assert(tu_max_abs_diff(m[j].R, m2[j].R, 9) < 1e-12);
+        for (int j = 0; j < 2; ++j) {
+            ck_assert_int_eq(m[j].ambiguous, 1);
+            double tn = cpose_vec3_norm(m[j].t_over_d), Hm[9];
+            mat_from_motion(m[j].R, m[j].t_over_d, m[j].normal, 1.0, Hm);
+            for (int i = 0; i < 30; ++i) {
+                const double *a = V.x1 + 3 * i, *b = V.x2 + 3 * i;
+                double z1 = 1.0 / cpose_vec3_dot(m[j].normal, a); /* depth / d in view 1 */
+                ck_assert(z1 > 0);
+                double X[3], Y[3], ry[3], c[3], l[3];
+                for (int q = 0; q < 3; ++q) X[q] = z1 * a[q]; /* triangulated point (units of d) */
+                double ep = fabs(cpose_vec3_dot(m[j].normal, X) - 1.0) / fmax(1.0, cpose_vec3_norm(X));
+                tu_worst_update(&wp, ep);
+                ck_assert(ep < 1e-14);
+                cpose_mat3_vec(m[j].R, X, Y);
+                for (int q = 0; q < 3; ++q) Y[q] += m[j].t_over_d[q]; /* view-2 point */
+                ck_assert(cpose_vec3_dot(Y, b) > 0);                   /* in front of camera 2 */
+                cpose_vec3_cross(Y, b, c);                              /* Y ~ x2: the pair is reproduced */
+                ck_assert(cpose_vec3_norm(c) < 1e-12 * cpose_vec3_norm(Y) * cpose_vec3_norm(b));
+                cpose_mat3_vec(m[j].R, a, ry);
+                cpose_vec3_cross(m[j].t_over_d, ry, l);
+                double e = fabs(cpose_vec3_dot(l, b)) / (cpose_vec3_norm(a) * cpose_vec3_norm(b) * tn);
+                tu_worst_update(&we, e);
+                ck_assert(e < 1e-12);
+            }
+        }
+    }
+    /* the ambiguity is the common case for two cameras in front of a plane */
+    ck_assert(namb > 1000 && nsingle > 200);
+    /* the order is left to the epipolar residuals, here rounding noise (reported, not a property) */
+    printf("ambiguous (planar, exact): %d of %d scenes, true motion first in %d (%.1f %%)\n", namb, namb + nsingle,
+           ntrue_first, 100.0 * ntrue_first / namb);
+    tu_worst_report(&we);
+    tu_worst_report(&wp);
+}
+END_TEST
+
+/* Noisy planar points (1.25e-3, about 1 px at f = 800): still chance. Points off the plane (relief
+ * 2 % or 5 % of the plane's size) carry parallax that only the true motion's epipolar geometry
+ * explains: it is then ranked first. H comes from the DLT of the same points. */
+START_TEST(test_decompose_ambiguity_parallax_orders)
+{
+    tu_rng g;
+    tu_seed(&g, 119);
+    static const double relief[3] = { 0.0, 0.02, 0.05 }, sigma[3] = { 1.25e-3, 0.0, 1.25e-3 };
+    static const double lo[3] = { 0.35, 0.97, 0.85 }, hi[3] = { 0.65, 1.01, 1.01 };
+    for (int c = 0; c < 3; ++c) {
+        int namb = 0, first = 0;
+        for (int it = 0; it < 1500; ++it) {
+            twoview V;
+            if (!twoview_make(&g, &V, relief[c], sigma[c])) continue;
+            double H[9];
+            if (cpose_homography_dlt(V.x1, V.x2, 30, H) < 0) continue;
+            cpose_homography_motion m[4];
+            int k = cpose_homography_decompose(H, V.x1, V.x2, 30, m);
+            if (k != 2) continue;
+            ck_assert(m[0].ambiguous == 1 && m[1].ambiguous == 1);
+            /* the candidate nearer the truth (rotation), whatever the fit error */
+            double e0 = cpose_rotation_angle(m[0].R, V.R), e1 = cpose_rotation_angle(m[1].R, V.R);
+            ++namb;
+            first += e0 < e1;
+        }
+        printf("ambiguous pairs, relief %.2f, noise %.2e: true motion first in %d of %d (%.1f %%)\n", relief[c],
+               sigma[c], first, namb, 100.0 * first / namb);
+        ck_assert(namb > 700);
+        ck_assert_msg(first >= lo[c] * namb && first <= hi[c] * namb, "relief %g: %d of %d", relief[c], first, namb);
+    }
+}
+END_TEST
+
 /* ---- special configurations --------------------------------------------------------------------- */
 
 START_TEST(test_decompose_pure_rotation)
@@ -488,6 +668,20 @@ START_TEST(test_decompose_invalid)
     ck_assert_int_eq(cpose_homography_decompose(Z, NULL, NULL, 0, m), CPOSE_ERR_DEGENERATE);
     double R1[9] = { 1, 2, 3, 2, 4, 6, -1, -2, -3 }; /* rank 1 */
     ck_assert_int_eq(cpose_homography_decompose(R1, NULL, NULL, 0, m), CPOSE_ERR_DEGENERATE);
+    /* fuzz finding (tests/fuzz/regressions/homography/homography_decompose-a279eca568c9): two equal
+     * rows and a tiny third, sigma2 / sigma1 = 3e-14: R must still be a rotation */
+    {
+        double Hf[9] = { -0.0015079334008769685, 0.0013746040234562016, 0.000729710392490111,
+                         -0.0015079334008769685, 0.0013746040234562016, 0.000729710392490111,
+                         9.9999999999999998e-17, 9.658110021220763e-312, 5.1270206794358762e-312 };
+        int kf = cpose_homography_decompose(Hf, NULL, NULL, 0, m);
+        ck_assert(kf == 4 || kf == CPOSE_ERR_DEGENERATE);
+        for (int j = 0; j < kf; ++j) ck_assert(cpose_mat3_is_rotation(m[j].R, 1e-13));
+        double Hs[9];
+        for (int q = 0; q < 9; ++q) Hs[q] = 1e-310 * H[q]; /* subnormal max|h|: 1 / max would overflow */
+        ck_assert_int_eq(cpose_homography_decompose(Hs, NULL, NULL, 0, m), 4);
+        ck_assert(cpose_mat3_is_rotation(m[0].R, 1e-13));
+    }
     /* extreme but finite magnitudes are fine */
     double Hb[9];
     for (int q = 0; q < 9; ++q) Hb[q] = 1e300 * H[q];
@@ -827,6 +1021,8 @@ int main(void)
     tcase_add_test(tc, test_decompose_points_each_sign);
     tcase_add_test(tc, test_decompose_points_pinhole);
     tcase_add_test(tc, test_decompose_points_majority_and_none);
+    tcase_add_test(tc, test_decompose_ambiguity_planar_is_exact);
+    tcase_add_test(tc, test_decompose_ambiguity_parallax_orders);
     tcase_add_test(tc, test_decompose_pure_rotation);
     tcase_add_test(tc, test_decompose_near_identity);
     tcase_add_test(tc, test_decompose_translation_along_normal);

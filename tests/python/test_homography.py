@@ -235,3 +235,55 @@ def test_chessboard_known_plane(data_dir):
     # an algebraic (DLT) estimate against the reprojection-optimal calibration: a fraction of a degree
     assert max(rot) < 1.0 and np.median(rot) < 0.3
     assert max(tr) < 2e-3 and np.median(tr) < 0.5e-3
+
+
+def _board(corners, poses, im):
+    rows = [r for r in corners if r["image"] == im]
+    X = np.array([[float(r["board_x"]), float(r["board_y"])] for r in rows])
+    x = np.array([[float(r["norm_x"]), float(r["norm_y"])] for r in rows])
+    g = poses[im]
+    Rg = np.array([float(g[f"r{i}{j}"]) for i in range(3) for j in range(3)]).reshape(3, 3)
+    tg = np.array([float(g["tx"]), float(g["ty"]), float(g["tz"])])
+    return X, x, Rg, tg
+
+
+def test_chessboard_two_view_ambiguity_and_known_normal(data_dir):
+    """left02 -> left01 (the demo's pair): both solutions keep all 54 corners in front and are flagged
+    ambiguous (planar points: the two views cannot tell them apart); the board normal of view 1 from
+    the single-view known-plane pose picks the true relative motion."""
+    corners = read_csv(os.path.join(data_dir, "chessboard", "corners.csv"))
+    poses = {r["image"]: r for r in read_csv(os.path.join(data_dir, "chessboard", "poses.csv"))}
+    Xa, xa, Ra, ta = _board(corners, poses, "left02.jpg")
+    _, xb, Rb, tb = _board(corners, poses, "left01.jpg")
+    R12 = Rb @ Ra.T
+    sols = cpose.homography_decompose(cpose.homography_dlt(xa, xb), xa, xb)
+    assert len(sols) == 2 and all(s.ambiguous for s in sols)
+    for s in sols:  # every corner in front of both cameras for both candidates
+        z1 = 1.0 / (np.c_[xa, np.ones(len(xa))] @ s.normal)
+        assert np.all(z1 > 0)
+    rot = [np.degrees(np.arccos(np.clip((np.trace(s.R.T @ R12) - 1) / 2, -1, 1))) for s in sols]
+    assert min(rot) < 2.0 and max(rot) > 10.0
+    # resolve with the board normal of view 1 (single-view pose, board plane known)
+    p = cpose.homography_decompose_known_plane(cpose.homography_dlt(Xa, xa), [0, 0, 1, 1])
+    n1 = p.R[:, 2] * np.sign(p.R[:, 2] @ (p.t + p.R[:, 2]))  # board normal, oriented away from camera 1
+    j = int(np.argmax([s.normal @ n1 for s in sols]))
+    assert rot[j] == min(rot)
+
+
+def test_two_fold_ambiguity_flag(rng):
+    """Two pinhole views of a plane, both cameras on the same side: when two solutions come back both
+    are flagged; a single one is not; without points nothing is flagged."""
+    seen = {1: 0, 2: 0}
+    for _ in range(300):
+        R, t, n, d, X1, X2 = random_scene(rng, 12, -1, 0)
+        front = (X1[:, 2] > 0.1) & (X2[:, 2] > 0.1)
+        if front.sum() < 6:
+            continue
+        x1, x2 = X1[front] / X1[front, 2:], X2[front] / X2[front, 2:]
+        H = R + np.outer(t, n) / d
+        sols = cpose.homography_decompose(H, x1, x2)
+        seen[len(sols)] += 1
+        assert all(s.ambiguous == (len(sols) == 2) for s in sols)
+        assert min(motion_err(s, R, t, n, d) for s in sols) < 1e-9
+        assert not any(s.ambiguous for s in cpose.homography_decompose(H))
+    assert seen[1] > 10 and seen[2] > 10

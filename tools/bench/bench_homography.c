@@ -14,6 +14,9 @@
  * for the true (R0, t0, n0); for the known plane, max( angle(R, R0), |t - t0| / (d max(1, |t0/d|)) ).
  * A scene fails when no returned candidate is within --tol (default 1e-9).
  * Usage: bench_homography [--trials N] [--timing N] [--seed S] [--tol T] [--json PATH]
+ *        bench_homography --calls N [--mode nopts|pts|known]
+ * --calls: only N calls of one entry point over 1000 pre-generated scenes, for instruction counts:
+ * valgrind --tool=callgrind with N and 2N calls, (I(2N) - I(N)) / N is the cost of one call.
  */
 #define _POSIX_C_SOURCE 199309L
 #include <cpose/cpose.h>
@@ -161,20 +164,41 @@ int main(int argc, char **argv)
     long trials = 1000000, timing = 200000;
     uint64_t seed = 20261212;
     double tol = 1e-9;
-    const char *json = NULL;
+    const char *json = NULL, *mode = "nopts";
+    long calls = -1;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "--trials") && i + 1 < argc) trials = atol(argv[++i]);
         else if (!strcmp(argv[i], "--timing") && i + 1 < argc) timing = atol(argv[++i]);
         else if (!strcmp(argv[i], "--seed") && i + 1 < argc) seed = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--tol") && i + 1 < argc) tol = atof(argv[++i]);
         else if (!strcmp(argv[i], "--json") && i + 1 < argc) json = argv[++i];
+        else if (!strcmp(argv[i], "--calls") && i + 1 < argc) calls = atol(argv[++i]);
+        else if (!strcmp(argv[i], "--mode") && i + 1 < argc) mode = argv[++i];
         else {
-            fprintf(stderr, "usage: %s [--trials N] [--timing N] [--seed S] [--tol T] [--json PATH]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--trials N] [--timing N] [--seed S] [--tol T] [--json PATH]\n"
+                            "       %s --calls N [--mode nopts|pts|known]\n", argv[0], argv[0]);
             return 2;
         }
     }
     rng_t g;
     rng_seed(&g, seed);
+    if (calls >= 0) {
+        enum { NS = 1000 };
+        static scene SS[NS];
+        for (int i = 0; i < NS; ++i) make_scene(&g, &SS[i], 0);
+        int md = !strcmp(mode, "pts") ? 1 : !strcmp(mode, "known") ? 2 : 0;
+        cpose_homography_motion mm[4];
+        cpose_pose P;
+        volatile double sink = 0;
+        for (long c = 0; c < calls; ++c) {
+            const scene *S = &SS[c % NS];
+            if (md == 0) sink += cpose_homography_decompose(S->H, NULL, NULL, 0, mm) + mm[0].R[0];
+            else if (md == 1) sink += cpose_homography_decompose(S->H, S->x1, S->x2, 8, mm) + mm[0].R[0];
+            else sink += cpose_homography_decompose_known_plane(S->H, S->plane, &P) + P.R[0];
+        }
+        printf("%ld calls (%s), checksum %.6g\n", calls, mode, (double)sink);
+        return 0;
+    }
     long fail[3] = { 0, 0, 0 }, errs[3] = { 0, 0, 0 }, opposite = 0, nsol_pts[3] = { 0, 0, 0 };
     double worst[3] = { 0, 0, 0 };
     scene S;

@@ -14,7 +14,9 @@ failures are also counted with the looser criterion "rotation error > 0.01 deg" 
   opencv    cv2.decomposeHomographyMat(H, I)
 Time: median per call through Python (same H for all), and the C median from tools/bench/bench_homography.c
 (built in the given build directory) in the same run.
-Usage: bench_homography.py [--trials N] [--timing N] [--tol T] [--build DIR] [--c-trials N]
+With --callgrind, also the C instructions per call from valgrind --tool=callgrind (bench_homography
+--calls N and 2N: (I(2N) - I(N)) / N, a figure the machine's load does not change).
+Usage: bench_homography.py [--trials N] [--timing N] [--tol T] [--build DIR] [--c-trials N] [--callgrind]
 """
 import argparse
 import json
@@ -29,6 +31,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "bindings", "python"))
 import cpose  # noqa: E402
+from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 import cv2  # noqa: E402
 import poselib  # noqa: E402
@@ -87,7 +90,7 @@ def evaluate(S, N, tol):
     fail_rot = {k: 0 for k in names}
     worst = {k: 0.0 for k in names}
     I3 = np.eye(3)
-    for i in range(N):
+    for i in progress(range(N), "homography scenes"):
         R0, n0 = S["R"][i], S["n"][i]
         td0 = S["t"][i] / S["d"][i]
         H = S["H"][i]
@@ -146,6 +149,25 @@ def time_c(build, c_trials):
             if m else None), r.stdout
 
 
+def callgrind_c(build, n=20000):
+    """Instructions per call of each C entry point: callgrind totals for n and 2n calls, differenced."""
+    exe = os.path.join(build, "bench_homography")
+    if not os.path.exists(exe):
+        return None
+    out = {}
+    for mode in ("nopts", "pts", "known"):
+        tot = []
+        for calls in (n, 2 * n):
+            cg = os.path.join(ROOT, "tools", "bench", "results", f"callgrind_homography_{mode}_{calls}.out")
+            subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}", exe, "--calls", str(calls),
+                            "--mode", mode], capture_output=True, check=True)
+            with open(cg) as f:
+                tot.append(int(next(line for line in f if line.startswith("summary:")).split()[1]))
+            os.remove(cg)
+        out[mode] = (tot[1] - tot[0]) / n
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--trials", type=int, default=100000)
@@ -154,6 +176,7 @@ def main():
     ap.add_argument("--seed", type=int, default=20261212)
     ap.add_argument("--build", default=os.path.join(ROOT, "build-homog"))
     ap.add_argument("--c-trials", type=int, default=0, help="exactness scenes for the C program (0: timing only)")
+    ap.add_argument("--callgrind", action="store_true", help="C instructions per call (valgrind)")
     ap.add_argument("--json", default=os.path.join(ROOT, "tools", "bench", "results", "homography.json"))
     args = ap.parse_args()
 
@@ -179,11 +202,15 @@ def main():
               f"known plane {tc['known_plane']:.0f} ns; cv2 via Python / cpose C = {tp['opencv'] / tc['decompose']:.1f}")
         if args.c_trials:
             print(c_out)
+    ic = callgrind_c(args.build) if args.callgrind else None
+    if ic:
+        print(f"C instructions per call (callgrind, 40000 - 20000 calls): decompose {ic['nopts']:.0f}, with 8 points "
+              f"{ic['pts']:.0f}, known plane {ic['known']:.0f}")
     os.makedirs(os.path.dirname(args.json), exist_ok=True)
     with open(args.json, "w") as f:
         json.dump(dict(trials=args.trials, tol=args.tol, det_negative_fraction=neg, failures=fail,
                        failures_rot_0p01deg=fail_rot, worst=worst,
-                       det_positive_scenes=npos, failures_det_positive=fail_pos, failures_rot_det_positive=fail_rot_pos, python_ns=tp, c_ns=tc), f, indent=1)
+                       det_positive_scenes=npos, failures_det_positive=fail_pos, failures_rot_det_positive=fail_rot_pos, python_ns=tp, c_ns=tc, c_instructions=ic), f, indent=1)
 
 
 if __name__ == "__main__":

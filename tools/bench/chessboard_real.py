@@ -11,7 +11,10 @@ Steps (test side: OpenCV only detects and undistorts corners):
      plane (0, 0, 1, 1), H ~ [r1 r2 t], and cpose.homography_decompose_known_plane gives (R, t - r3).
      Compared with the board pose of left_intrinsics.yml (and cv2.solvePnP on the same corners).
   3. Two views (consecutive images): H from the corners, cpose.homography_decompose with the points,
-     the candidate nearest the relative ground-truth pose is reported with its rank in the output.
+     the candidate nearest the relative ground-truth pose is reported with its rank in the output and
+     whether the pair came back flagged ambiguous (two candidates with all corners in front: planar
+     points cannot separate them); an ambiguous pair is then resolved with the board normal of the
+     first view from its single-view known-plane pose (step 2), reported as "by normal".
   4. --write-csv: the derived correspondences for the demo, data/chessboard/*.csv.
 Usage: chessboard_real.py [--data DIR] [--write-csv] [--json PATH]
 """
@@ -74,7 +77,7 @@ def main():
     assert len(images) == ext.shape[0], (len(images), ext.shape)
     obj = np.array([[j * sq, i * sq] for i in range(board[1]) for j in range(board[0])])
 
-    rows, per_view, det = [], [], {}
+    rows, per_view, det, normal1 = [], [], {}, {}
     print(f"{'image':<10} {'rot err (deg)':>14} {'t err (mm)':>11} {'|t| (mm)':>9} {'PnP rot':>8} {'PnP t':>7}  (vs left_intrinsics.yml)")
     for k, path in enumerate(images):
         name = os.path.basename(path)
@@ -89,6 +92,7 @@ def main():
         H = cpose.homography_dlt(obj, xn)  # (X, Y) -> homogeneous (X, Y, 1)
         pose = cpose.homography_decompose_known_plane(H, [0, 0, 1, 1])
         R, t = pose.R, pose.t + pose.R[:, 2]  # back from the shifted source frame Z' = Z + 1
+        normal1[name] = R[:, 2] * np.sign(R[:, 2] @ t)  # board normal in camera coordinates, n^T X = d > 0
         ok, rv, tv = cv2.solvePnP(np.c_[obj, np.zeros(len(obj))], px, K, dist, flags=cv2.SOLVEPNP_ITERATIVE)
         Rp, _ = cv2.Rodrigues(rv)
         e = dict(image=name, rot_err_deg=rot_err_deg(R, Rgt), t_err_mm=1e3 * float(np.linalg.norm(t - tgt)),
@@ -103,7 +107,8 @@ def main():
     # two views: consecutive images
     pairs = []
     names = [os.path.basename(p) for p in images]
-    print(f"\n{'pair':<20} {'rot err (deg)':>14} {'t/d dir err (deg)':>18} {'normal err (deg)':>17} {'rank':>5} {'#sol':>5}")
+    print(f"\n{'pair':<20} {'rot err (deg)':>14} {'t/d dir err (deg)':>18} {'normal err (deg)':>17} {'rank':>5} {'#sol':>5}"
+          f" {'ambig':>6} {'by normal':>10}")
     for a, b in zip(names[:-1], names[1:]):
         if a not in det or b not in det:
             continue
@@ -126,9 +131,14 @@ def main():
         td = s.t_over_d
         tdir = np.degrees(np.arccos(np.clip(td @ t12 / (np.linalg.norm(td) * np.linalg.norm(t12)), -1, 1)))
         nerr = np.degrees(np.arccos(np.clip(s.normal @ n1, -1, 1)))
+        amb = len(sols) == 2 and sols[0].ambiguous
+        # resolution with a known normal: the single-view board normal of the first image
+        jn = int(np.argmax([c.normal @ normal1[a] for c in sols]))
         pairs.append(dict(pair=f"{a}->{b}", rot_err_deg=errs[j], tdir_err_deg=float(tdir), normal_err_deg=float(nerr),
-                          rank=j + 1, nsol=len(sols), t_over_d_norm_ratio=float(np.linalg.norm(td) / (np.linalg.norm(t12) / d1))))
-        print(f"{a + '->' + b:<20} {errs[j]:14.3f} {tdir:18.3f} {nerr:17.3f} {j + 1:5d} {len(sols):5d}")
+                          rank=j + 1, nsol=len(sols), ambiguous=bool(amb), normal_pick_is_true=bool(jn == j),
+                          t_over_d_norm_ratio=float(np.linalg.norm(td) / (np.linalg.norm(t12) / d1))))
+        print(f"{a + '->' + b:<20} {errs[j]:14.3f} {tdir:18.3f} {nerr:17.3f} {j + 1:5d} {len(sols):5d}"
+              f" {'yes' if amb else 'no':>6} {'true' if jn == j else 'wrong':>10}")
 
     # the shared derived pair (undistorted pixels of left02 -> left01, ground truth from the yml poses)
     npz_path = "/work/shared/data/derived/chess_left02_left01_homography.npz"
@@ -144,12 +154,13 @@ def main():
         j = int(np.argmin(errs))
         s = sols[j]
         td_gt = d["t12_gt"] / d["d1_gt"]
-        npz = dict(rot_err_deg=errs[j], rank=j + 1, nsol=len(sols),
+        npz = dict(rot_err_deg=errs[j], rank=j + 1, nsol=len(sols), ambiguous=bool(len(sols) == 2 and sols[0].ambiguous),
                    t_over_d_err=float(np.linalg.norm(s.t_over_d - td_gt)), t_over_d_norm=float(np.linalg.norm(td_gt)),
                    normal_err_deg=float(np.degrees(np.arccos(np.clip(s.normal @ d["n1_gt"], -1, 1)))))
         print(f"\nchess_left02_left01_homography.npz: rotation error {npz['rot_err_deg']:.3f} deg, "
               f"|t/d - gt| {npz['t_over_d_err']:.4f} (|gt| {npz['t_over_d_norm']:.3f}), normal error "
-              f"{npz['normal_err_deg']:.3f} deg, candidate {j + 1} of {len(sols)}")
+              f"{npz['normal_err_deg']:.3f} deg, candidate {j + 1} of {len(sols)}"
+              f"{' (flagged ambiguous)' if npz['ambiguous'] else ''}")
 
     rot = np.array([e["rot_err_deg"] for e in per_view])
     tr = np.array([e["t_err_mm"] for e in per_view])
@@ -157,7 +168,10 @@ def main():
     print(f"\nsingle view, {len(per_view)} images: rotation error median {np.median(rot):.3f} deg, max {rot.max():.3f} deg; "
           f"translation error median {np.median(tr):.2f} mm, max {tr.max():.2f} mm")
     print(f"two views, {len(pairs)} pairs: rotation error median {np.median(pr):.3f} deg, max {pr.max():.3f} deg; "
-          f"true candidate ranked first in {sum(p['rank'] == 1 for p in pairs)}/{len(pairs)}")
+          f"true candidate ranked first in {sum(p['rank'] == 1 for p in pairs)}/{len(pairs)}; "
+          f"flagged ambiguous {sum(p['ambiguous'] for p in pairs)}/{len(pairs)} (true first in "
+          f"{sum(p['ambiguous'] and p['rank'] == 1 for p in pairs)} of them); known normal picks the true one in "
+          f"{sum(p['normal_pick_is_true'] for p in pairs)}/{len(pairs)}")
     os.makedirs(os.path.dirname(args.json), exist_ok=True)
     with open(args.json, "w") as f:
         json.dump(dict(single_view=per_view, two_view=pairs, npz_pair=npz), f, indent=1)

@@ -358,7 +358,8 @@ static int run_homography(const char *dir)
         cpose_mat3_vec(R12, A->t, RtA);
         for (int i = 0; i < 3; ++i) { t12[i] = B->t[i] - RtA[i]; n1[i] = A->R[3 * i + 2]; }
         d1 = cpose_vec3_dot(n1, A->t);
-        printf("two views %s -> %s: cpose_homography_decompose with points: %d solution(s)\n", A->image, B->image, nm);
+        printf("two views %s -> %s: cpose_homography_decompose with points: %d solution(s)%s\n", A->image, B->image,
+               nm, nm == 2 && m[0].ambiguous ? ", flagged ambiguous" : "");
         for (int s = 0; s < nm; ++s) {
             double td[3], nn = cpose_vec3_norm(n1);
             for (int i = 0; i < 3; ++i) td[i] = t12[i] / d1;
@@ -368,6 +369,20 @@ static int run_homography(const char *dir)
             printf("  #%d rot %.3f deg  |t/d - gt| %.4f (|t/d| = %.3f)  normal %.3f deg\n", s,
                    rad2deg(cpose_rotation_angle(m[s].R, R12)), cpose_vec3_norm(dtd), cpose_vec3_norm(td),
                    rad2deg(acos(c > 1 ? 1 : c)));
+        }
+        if (nm == 2 && m[0].ambiguous) {
+            /* The two-fold ambiguity: all 54 corners lie on the board plane, so both motions explain
+             * the two views equally well (same H, all corners in front, no parallax to prefer one).
+             * Extra knowledge resolves it; here the board normal of view A from its own single-view
+             * pose (known board plane), oriented away from camera A. */
+            cpose_pose PA;
+            if (board_pose(A, &PA) == 1) {
+                double nA[3] = { PA.R[2], PA.R[5], PA.R[8] }, sgn = cpose_vec3_dot(nA, PA.t) < 0 ? -1.0 : 1.0;
+                int j = cpose_vec3_dot(m[1].normal, nA) * sgn > cpose_vec3_dot(m[0].normal, nA) * sgn ? 1 : 0;
+                printf("  ambiguous: planar points cannot separate #0 and #1; the board normal of %s from its\n"
+                       "  single-view pose selects #%d (rot %.3f deg)\n", A->image, j,
+                       rad2deg(cpose_rotation_angle(m[j].R, R12)));
+            }
         }
     }
     free(b);

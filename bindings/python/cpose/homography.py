@@ -20,15 +20,18 @@ assert _SIZE % 8 == 0
 
 class HomographyMotion:
     """One solution of H / sigma2(H) = R + (t/d) n^T: `R` (3,3), `t_over_d` (3,), unit `normal` (3,)
-    in view-1 coordinates, and `pure_rotation` (True when t = 0 and the normal is undefined: zeros)."""
+    in view-1 coordinates, `pure_rotation` (True when t = 0 and the normal is undefined: zeros) and
+    `ambiguous` (True on both of two solutions returned with points that the two views cannot tell
+    apart: the two-fold planar ambiguity, see homography_decompose)."""
 
-    __slots__ = ("R", "t_over_d", "normal", "pure_rotation")
+    __slots__ = ("R", "t_over_d", "normal", "pure_rotation", "ambiguous")
 
-    def __init__(self, R, t_over_d, normal, pure_rotation=False):
+    def __init__(self, R, t_over_d, normal, pure_rotation=False, ambiguous=False):
         self.R = np.array(R, dtype=np.float64).reshape(3, 3)
         self.t_over_d = np.array(t_over_d, dtype=np.float64).reshape(3)
         self.normal = np.array(normal, dtype=np.float64).reshape(3)
         self.pure_rotation = bool(pure_rotation)
+        self.ambiguous = bool(ambiguous)
 
     @classmethod
     def _list_from_c(cls, out, k):
@@ -42,6 +45,7 @@ class HomographyMotion:
             m = cls.__new__(cls)
             m.R, m.t_over_d, m.normal = Rs[i], ts[i], ns[i]
             m.pure_rotation = out[i].pure_rotation != 0
+            m.ambiguous = out[i].ambiguous != 0
             res.append(m)
         return res
 
@@ -51,7 +55,7 @@ class HomographyMotion:
 
     def __repr__(self):
         return (f"HomographyMotion(R={self.R.tolist()}, t_over_d={self.t_over_d.tolist()}, "
-                f"normal={self.normal.tolist()}, pure_rotation={self.pure_rotation})")
+                f"normal={self.normal.tolist()}, pure_rotation={self.pure_rotation}, ambiguous={self.ambiguous})")
 
 
 def _pair(x1, x2):
@@ -76,7 +80,11 @@ def homography_decompose(H, x1=None, x2=None):
     Without points: the four solutions of H (the caller's sign, any scale); the first two are the
     physically distinct motions with normal[2] >= 0, the last two the same with (-t/d, -n).
     With points (both x1 and x2): the sign of H is fixed by the points and only the solutions with
-    every point in front of both cameras are returned (1 or 2, best first).
+    every point in front of both cameras are returned (1 or 2, best first). Two solutions are the
+    two-fold planar ambiguity (both have `ambiguous` True): for points on the plane the two views
+    cannot tell them apart (a known normal, a third view or a prior must); they are ordered by the
+    epipolar residual, which ranks the true motion first only when the points have parallax off the
+    plane (a coin toss for planar points).
     A pure rotation returns one solution with pure_rotation True. Raises cpose.Error."""
     Hm = as_array(H, (3, 3), "H")
     out = ffi.new("cpose_homography_motion[4]")
