@@ -13,8 +13,10 @@
  * solutions, and every real one lies on the lines of every indefinite degenerate member. Among
  * the real roots of the cubic the best-conditioned member (largest |s1 s2| / |D|_F^2 of its nonzero
  * eigenvalues, read from its principal minors) is used, the lines are split without an eigensolver
- * (restricted 2x2 form in a basis that contains the singular point), the scale comes from the
- * distances, and Gauss-Newton on the three equations refines the depths to machine precision.
+ * (restricted 2x2 form in a basis that contains the singular point n), each line is intersected with
+ * the conic in the basis (n, p) of the line (p a sparse second point: a few products for both lines,
+ * n^T E n shared), the scale comes from the distances, and Gauss-Newton on the three equations
+ * refines the depths to machine precision (often the algebraic depths already are).
  * The pose follows from two orthonormal frames built on the world and camera triangles
  * (R = B_c B_w^T is a rotation to rounding by construction; the plane normals from the two edges
  * other than the longest), t = P_k - R X_k at the point of smallest |X_k| (a centroid would carry
@@ -38,7 +40,12 @@
  * Deterministic, no heap, no state, one level of recursion (the relabelling). Every returned pose
  * has all depths > 0, reproduces the three distances to 1e-10 relative, and passes a final
  * validation (|R^T R - I| <= 1e-9, every point on its bearing and in front, see below); candidates
- * that fail are dropped, so the count can be 0 with no error status.
+ * that fail are dropped, so the count can be 0 with no error status. The validation is proved
+ * rather than evaluated where the depths reproduce the distances to rounding and the triangle is
+ * well conditioned relative to the depths (an error bound with a measured margin of ~100, ~98 %
+ * of the poses of the benchmark protocols); elsewhere the frames and the two points other than the
+ * anchor are tested directly. Instructions per call (callgrind, tools/bench/callgrind_minimal.sh):
+ * 1,969 on the cube protocol, 2,521 perspective (were 2,280 / 2,946 with the evaluated validation).
  */
 #include <float.h>
 #include <math.h>
@@ -63,33 +70,48 @@ typedef struct {
  * 0 otherwise. */
 static int refine_depths(double l[3], const double d[3], const double s[3])
 {
-    /* d = (d12, d13, d23), s = (s12, s13, s23) */
-    double r0, r1, r2;
+    /* d = (d12, d13, d23), s = (s12, s13, s23); locals, so nothing is reloaded through the pointers */
+    const double d0 = d[0], d1 = d[1], d2 = d[2], s0 = s[0], s1 = s[1], s2 = s[2];
+    const double t0 = 3e-16 * s0, t1 = 3e-16 * s1, t2 = 3e-16 * s2;
+    double l0 = l[0], l1 = l[1], l2 = l[2], r0, r1, r2;
+    int conv = 0;
     for (int it = 0;; ++it) {
-        const double u01 = l[0] - l[1], u02 = l[0] - l[2], u12 = l[1] - l[2];
-        r0 = u01 * u01 + 2.0 * d[0] * l[0] * l[1] - s[0];
-        r1 = u02 * u02 + 2.0 * d[1] * l[0] * l[2] - s[1];
-        r2 = u12 * u12 + 2.0 * d[2] * l[1] * l[2] - s[2];
-        /* until the residual is at rounding (normally after one step from the algebraic depths) */
-        if (fabs(r0) <= 4e-16 * s[0] && fabs(r1) <= 4e-16 * s[1] && fabs(r2) <= 4e-16 * s[2])
-            return 2;
+        const double u01 = l0 - l1, u02 = l0 - l2, u12 = l1 - l2;
+        r0 = u01 * u01 + 2.0 * d0 * l0 * l1 - s0;
+        r1 = u02 * u02 + 2.0 * d1 * l0 * l2 - s1;
+        r2 = u12 * u12 + 2.0 * d2 * l1 * l2 - s2;
+        /* until the residual is at rounding (the algebraic depths often are already; else one step
+         * normally suffices): 2e-16 relative, or 4e-16 after two steps (the evaluation's own rounding
+         * can exceed 2e-16; 2e-16 rather than 4e-16 costs ~1 % more steps and lowers the median
+         * rotation error from 3.46e-16 to 3.36e-16 on the test_p3p instances) */
+        if (fabs(r0) <= t0 && fabs(r1) <= t1 && fabs(r2) <= t2) {
+            conv = 2;
+            break;
+        }
+        if (it >= 2 && fabs(r0) <= 4e-16 * s0 && fabs(r1) <= 4e-16 * s1 && fabs(r2) <= 4e-16 * s2) {
+            conv = 2;
+            break;
+        }
         if (it == 5)
             break;
         /* J / 2 = [[a, b, 0], [cc, 0, e], [0, f, g]], l_i - c l_j = (l_i - l_j) + d l_j */
-        const double a = u01 + d[0] * l[1], b = -u01 + d[0] * l[0];
-        const double cc = u02 + d[1] * l[2], e = -u02 + d[1] * l[0];
-        const double f = u12 + d[2] * l[2], g = -u12 + d[2] * l[1];
+        const double a = u01 + d0 * l1, b = -u01 + d0 * l0;
+        const double cc = u02 + d1 * l2, e = -u02 + d1 * l0;
+        const double f = u12 + d2 * l2, g = -u12 + d2 * l1;
         const double det = -(a * e * f + b * cc * g);
         if (!(fabs(det) > 0.0))
             break;
         const double k = 0.5 / det;
         /* J^-1 r by cofactors */
-        const double d0 = (-e * f * r0 - b * g * r1 + b * e * r2) * k;
-        const double d1 = (-cc * g * r0 + a * g * r1 - a * e * r2) * k;
-        const double d2 = (cc * f * r0 - a * f * r1 - b * cc * r2) * k;
-        l[0] -= d0, l[1] -= d1, l[2] -= d2;
+        const double x0 = (-e * f * r0 - b * g * r1 + b * e * r2) * k;
+        const double x1 = (-cc * g * r0 + a * g * r1 - a * e * r2) * k;
+        const double x2 = (cc * f * r0 - a * f * r1 - b * cc * r2) * k;
+        l0 -= x0, l1 -= x1, l2 -= x2;
     }
-    return fabs(r0) <= 1e-10 * s[0] && fabs(r1) <= 1e-10 * s[1] && fabs(r2) <= 1e-10 * s[2];
+    l[0] = l0, l[1] = l1, l[2] = l2;
+    if (!conv)
+        conv = fabs(r0) <= 1e-10 * s0 && fabs(r1) <= 1e-10 * s1 && fabs(r2) <= 1e-10 * s2;
+    return conv;
 }
 
 /* The same with a far vertex (fv): equation a replaced by the difference of the two long ones. */
@@ -162,6 +184,7 @@ static int refine_depths_far(double l[3], const double d[3], const double s[3], 
 }
 
 #define MAXD(x, y) ((x) > (y) ? (x) : (y))
+#define MIND(x, y) ((x) < (y) ? (x) : (y))
 
 static int all_finite(const double *v, int n)
 {
@@ -260,6 +283,58 @@ static int cubic_roots(double a, double b, double c, double x[3])
     return n;
 }
 
+/* The pose from the depths: the camera frame B_c on P_i = l_i f_i, built like B_w (rows: unit edge 12,
+ * in-plane normal, plane normal from the two edges other than the longest, lg; the normal is
+ * normalised by its own norm, the area of a thin triangle being less accurate than its edges),
+ * R = B_c^T B_w (a rotation to the accuracy of the two frames), t = sc P_k - R X_k at the anchor k.
+ * i1 = 1 / |P_2 - P_1| when the distances are reproduced to rounding (the world edge's), else 0
+ * (computed here). b02 receives b0 and b2 (for frame_ok). */
+static void frame_pose(const double lam[3], double f[3][3], double bw[3][3], int lg, double i1, double sc,
+                       const double Xk[3], int ka, double R[9], double t[3], double b02[6])
+{
+    const double p0x = lam[0] * f[0][0], p0y = lam[0] * f[0][1], p0z = lam[0] * f[0][2];
+    const double p1x = lam[1] * f[1][0], p1y = lam[1] * f[1][1], p1z = lam[1] * f[1][2];
+    const double p2x = lam[2] * f[2][0], p2y = lam[2] * f[2][1], p2z = lam[2] * f[2][2];
+    const double c12x = p1x - p0x, c12y = p1y - p0y, c12z = p1z - p0z;
+    double ax = c12x, ay = c12y, az = c12z, bx = p2x - p0x, by = p2y - p0y, bz = p2z - p0z; /* lg == 2: c12 x c13 */
+    if (lg != 2) { /* c23 as the second edge; lg == 0: c13 x c23 */
+        if (lg == 0)
+            ax = bx, ay = by, az = bz;
+        bx = p2x - p1x, by = p2y - p1y, bz = p2z - p1z;
+    }
+    const double ncx = ay * bz - az * by, ncy = az * bx - ax * bz, ncz = ax * by - ay * bx;
+    if (!(i1 > 0.0))
+        i1 = 1.0 / sqrt(c12x * c12x + c12y * c12y + c12z * c12z);
+    const double i3 = 1.0 / sqrt(ncx * ncx + ncy * ncy + ncz * ncz);
+    const double b0x = c12x * i1, b0y = c12y * i1, b0z = c12z * i1;
+    const double b2x = ncx * i3, b2y = ncy * i3, b2z = ncz * i3;
+    const double b1x = b2y * b0z - b2z * b0y, b1y = b2z * b0x - b2x * b0z, b1z = b2x * b0y - b2y * b0x;
+    /* R = B_c^T B_w and t in locals, then stored: R and t may alias nothing that is read here */
+    double Rl[9];
+    for (int q = 0; q < 3; ++q) {
+        const double w0 = bw[0][q], w1 = bw[1][q], w2 = bw[2][q];
+        Rl[q] = b0x * w0 + b1x * w1 + b2x * w2;
+        Rl[3 + q] = b0y * w0 + b1y * w1 + b2y * w2;
+        Rl[6 + q] = b0z * w0 + b1z * w1 + b2z * w2;
+    }
+    const double lk = sc * lam[ka], xk0 = Xk[0], xk1 = Xk[1], xk2 = Xk[2];
+    const double *fk = f[ka];
+    const double t0 = lk * fk[0] - (Rl[0] * xk0 + Rl[1] * xk1 + Rl[2] * xk2);
+    const double t1 = lk * fk[1] - (Rl[3] * xk0 + Rl[4] * xk1 + Rl[5] * xk2);
+    const double t2 = lk * fk[2] - (Rl[6] * xk0 + Rl[7] * xk1 + Rl[8] * xk2);
+    memcpy(R, Rl, sizeof Rl);
+    t[0] = t0, t[1] = t1, t[2] = t2;
+    b02[0] = b0x, b02[1] = b0y, b02[2] = b0z, b02[3] = b2x, b02[4] = b2y, b02[5] = b2z;
+}
+
+/* |b0|^2 = |b2|^2 = 1 and b0 . b2 = 0 to 1e-10 (b1 = b2 x b0): the camera frame is orthonormal. */
+static int frame_ok(const double b[6])
+{
+    const double n0 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2], n2 = b[3] * b[3] + b[4] * b[4] + b[5] * b[5];
+    const double o02 = b[0] * b[3] + b[1] * b[4] + b[2] * b[5];
+    return fabs(n0 - 1.0) <= 1e-10 && fabs(n2 - 1.0) <= 1e-10 && fabs(o02) <= 1e-10;
+}
+
 static int p3p_core(const double points_world[9], const double bearings[9], cpose_pose poses[4], int relabel)
 {
     const double *X = points_world;
@@ -267,34 +342,36 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
     /* unit bearings; zero bearings are degenerate */
     double f[3][3];
     for (int i = 0; i < 3; ++i) {
-        const double *b = bearings + 3 * i;
-        double n2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2], m = 1.0;
-        if (!(n2 > 1e-280 && n2 < 1e280)) {
-            /* NaN/Inf land here (so no separate pass over the inputs); finite but huge or tiny
-             * bearings are rescaled first */
-            if (!all_finite(b, 3))
-                return CPOSE_ERR_NONFINITE;
-            m = MAXD(fabs(b[0]), MAXD(fabs(b[1]), fabs(b[2])));
-            if (!(m > 0.0))
-                return CPOSE_ERR_DEGENERATE;
-            m = 1.0 / m;
-            n2 = (b[0] * m) * (b[0] * m) + (b[1] * m) * (b[1] * m) + (b[2] * m) * (b[2] * m);
+        const double b0 = bearings[3 * i], b1 = bearings[3 * i + 1], b2 = bearings[3 * i + 2];
+        const double n2 = b0 * b0 + b1 * b1 + b2 * b2;
+        if (n2 > 1e-280 && n2 < 1e280) {
+            const double inv = 1.0 / sqrt(n2);
+            f[i][0] = b0 * inv, f[i][1] = b1 * inv, f[i][2] = b2 * inv;
+            continue;
         }
-        const double inv = m / sqrt(n2);
-        f[i][0] = b[0] * inv, f[i][1] = b[1] * inv, f[i][2] = b[2] * inv;
+        /* NaN/Inf land here (so no separate pass over the inputs); finite but huge or tiny
+         * bearings are rescaled first */
+        if (!all_finite(bearings + 3 * i, 3))
+            return CPOSE_ERR_NONFINITE;
+        double m = MAXD(fabs(b0), MAXD(fabs(b1), fabs(b2)));
+        if (!(m > 0.0))
+            return CPOSE_ERR_DEGENERATE;
+        m = 1.0 / m;
+        const double inv = m / sqrt((b0 * m) * (b0 * m) + (b1 * m) * (b1 * m) + (b2 * m) * (b2 * m));
+        f[i][0] = b0 * inv, f[i][1] = b1 * inv, f[i][2] = b2 * inv;
     }
     /* d_ij = 1 - c_ij = |f_i - f_j|^2 / 2 (exact for unit vectors, no cancellation for narrow fields
-     * of view); c_ij = 1 - d_ij; index order 12, 13, 23 */
+     * of view); c_ij = 1 - d_ij; w = 1 - c^2 = |f_i x f_j|^2; index order 12, 13, 23 */
     double dd[3], c[3], w[3];
     {
-        static const int pr[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-        for (int q = 0; q < 3; ++q) {
-            const double *fa = f[pr[q][0]], *fb = f[pr[q][1]];
-            const double x = fa[0] - fb[0], y = fa[1] - fb[1], z = fa[2] - fb[2];
-            dd[q] = 0.5 * (x * x + y * y + z * z);
-            c[q] = 1.0 - dd[q];
-            w[q] = dd[q] * (2.0 - dd[q]); /* 1 - c^2 = |f_i x f_j|^2 */
-        }
+        const double x0 = f[0][0] - f[1][0], y0 = f[0][1] - f[1][1], z0 = f[0][2] - f[1][2];
+        const double x1 = f[0][0] - f[2][0], y1 = f[0][1] - f[2][1], z1 = f[0][2] - f[2][2];
+        const double x2 = f[1][0] - f[2][0], y2 = f[1][1] - f[2][1], z2 = f[1][2] - f[2][2];
+        dd[0] = 0.5 * (x0 * x0 + y0 * y0 + z0 * z0);
+        dd[1] = 0.5 * (x1 * x1 + y1 * y1 + z1 * z1);
+        dd[2] = 0.5 * (x2 * x2 + y2 * y2 + z2 * z2);
+        for (int q = 0; q < 3; ++q)
+            c[q] = 1.0 - dd[q], w[q] = dd[q] * (2.0 - dd[q]);
     }
     /* below 1e-20 the rays are parallel (or opposite) to rounding */
     if (w[0] <= 1e-20 || w[1] <= 1e-20 || w[2] <= 1e-20)
@@ -386,13 +463,9 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
     bw[1][0] = bw[2][1] * bw[0][2] - bw[2][2] * bw[0][1];
     bw[1][1] = bw[2][2] * bw[0][0] - bw[2][0] * bw[0][2];
     bw[1][2] = bw[2][0] * bw[0][1] - bw[2][1] * bw[0][0];
-    int wok;
-    {
-        const double n0 = bw[0][0] * bw[0][0] + bw[0][1] * bw[0][1] + bw[0][2] * bw[0][2];
-        const double n2 = bw[2][0] * bw[2][0] + bw[2][1] * bw[2][1] + bw[2][2] * bw[2][2];
-        const double o02 = bw[0][0] * bw[2][0] + bw[0][1] * bw[2][1] + bw[0][2] * bw[2][2];
-        wok = fabs(n0 - 1.0) <= 1e-10 && fabs(n2 - 1.0) <= 1e-10 && fabs(o02) <= 1e-10;
-    }
+    /* B_w orthonormal to 1e-10 (|b0|^2, |b2|^2, b0 . b2): tested only where the cheap validation does
+     * not prove it (kappa < 126 there: b0 . b2 is rounding times kappa) */
+    int wok = -1;
     /* |X_i| (max-abs), for the anchor of t and the validation */
     double xn[3];
     for (int i = 0; i < 3; ++i)
@@ -400,6 +473,23 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
     const double ssum = s[0] + s[1] + s[2];
     const int ka = xn[0] <= xn[1] ? (xn[0] <= xn[2] ? 0 : 2) : (xn[1] <= xn[2] ? 1 : 2);
     const int ko[2] = {ka == 0 ? 1 : 0, ka == 2 ? 1 : 2}; /* the other two */
+    /* Constants of the cheap validation (see the candidates loop): the residual of a point under a pose
+     * built from depths that reproduce the three distances to rounding is below 100 eps (sc (L + l_max)
+     * kappa^2 + |X|_max + |t|_max), L the longest edge and kappa = L^2 / (2 area) >= 1 (the frame
+     * coordinates of the third vertex follow from the edges with a gain <= kappa^2, the frames from
+     * the edges with a gain <= kappa; the second term is the rounding of R X + t). Measured over
+     * random, thin, narrow, near-camera, offset, near-far and tiny-scale scenes the largest residual
+     * was 1.1 eps (sc (L + l_max) kappa + |X|_max + |t|_max), so the bound holds with a margin of ~90;
+     * 0.35e-9 of the smallest depth is what the contract needs (val_shape, val_round in units of sc,
+     * 0 -> never proved for the far-vertex route, which is always tested directly). */
+    double val_shape = INFINITY, val_round = INFINITY, Lr = 0.0, xall = 0.0;
+    if (!fv) {
+        const double kap = s[lg] * invA;
+        Lr = sqrt(s[lg]);
+        xall = MAXD(xn[0], MAXD(xn[1], xn[2]));
+        val_shape = (100.0 * DBL_EPSILON / 0.35e-9) * kap * kap;
+        val_round = (100.0 * DBL_EPSILON / 0.35e-9) / sc;
+    }
 
     double init[4][3];
     int ninit = 0, count = 0;
@@ -486,17 +576,23 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
     }
     /* the best-conditioned indefinite member: largest -s1 s2 / |D0|_F^2 */
     double D[6] = {0}, best_q = 0.0, best_w1 = 1.0, best_w2 = 0.0;
-    for (int r = 0; r < ng; ++r) {
+    if (ng == 1) {
+        /* no choice: whether the member is indefinite is decided by the sign of disc below (the
+         * determinant of its restriction to a complement of n has the sign of s1 s2) */
+        best_q = 1.0, best_w1 = W[0][0], best_w2 = W[0][1];
+        D[0] = best_w1 * D1[0] + best_w2 * D2[0], D[1] = best_w1 * D1[1], D[2] = best_w2 * D2[2];
+        D[3] = best_w1 * D1[3] + best_w2 * D2[3], D[4] = best_w1 * D1[4] + best_w2 * D2[4];
+        D[5] = best_w1 * D1[5] + best_w2 * D2[5];
+    }
+    for (int r = 0; r < ng && ng > 1; ++r) {
         const double w1 = W[r][0], w2 = W[r][1];
         const double T[6] = {w1 * D1[0] + w2 * D2[0], w1 * D1[1], w2 * D2[2], w1 * D1[3] + w2 * D2[3],
                              w1 * D1[4] + w2 * D2[4], w1 * D1[5] + w2 * D2[5]};
         /* sum of principal 2x2 minors = s1 s2 (product of the nonzero eigenvalues) */
         const double ms = T[0] * T[3] - T[1] * T[1] + T[0] * T[5] - T[2] * T[2] + T[3] * T[5] - T[4] * T[4];
-        double q = -ms;
-        if (ng > 1) { /* a choice to make: compare scale-free */
-            const double f2 = T[0] * T[0] + T[3] * T[3] + T[5] * T[5] + 2.0 * (T[1] * T[1] + T[2] * T[2] + T[4] * T[4]);
-            q /= f2;
-        }
+        /* compared scale-free */
+        const double f2 = T[0] * T[0] + T[3] * T[3] + T[5] * T[5] + 2.0 * (T[1] * T[1] + T[2] * T[2] + T[4] * T[4]);
+        const double q = -ms / f2;
         if (q > best_q) {
             best_q = q, best_w1 = w1, best_w2 = w2;
             for (int i = 0; i < 6; ++i)
@@ -528,17 +624,66 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
     /* the two lines (A u + g v) . Lambda = 0 and (g u + C v) . Lambda = 0, g = B + sign(B) sqrt(disc):
      * A a^2 + 2 B a b + C b^2 = (A a + g b)(g a + C b) / g, no cancellation */
     const double gg = B + copysign(sqrt(disc), B);
-    const double ui = -n[ii] / n[kk], vj = -n[jj] / n[kk];
-    double lines[2][3];
-    lines[0][ii] = A, lines[0][jj] = gg, lines[0][kk] = A * ui + gg * vj;
-    lines[1][ii] = gg, lines[1][jj] = C, lines[1][kk] = gg * ui + C * vj;
 
     /* conic to intersect the lines with: on the line pair w1 D1 = -w2 D2, so the restricted forms
      * agree up to a factor; the one with the smaller weight |w_i| loses least to cancellation (the
      * other one is the near-degenerate part of D0). */
     const double *E = fabs(best_w1) < fabs(best_w2) ? D1 : D2; /* |D1| ~ |D2| ~ s^2 */
 
+    if (!fv) {
+        /* Both lines pass through n; a second point of each, with a zero k-th coordinate, is
+         * p = gg e_i - A e_j (line A alpha + gg beta = 0) and p = C e_i - gg e_j (gg alpha + C beta = 0).
+         * n and p are far from parallel (n_k is the largest component of n, p_k = 0). On
+         * Lambda = x n + y p the conic E is qa x^2 + 2 qb x y + qc y^2 with qa = n^T E n (shared by the
+         * two lines), qb = (E n) . p, qc = p^T E p: a few products for both lines together. */
+        const double En[3] = {E[0] * n[0] + E[1] * n[1] + E[2] * n[2], E[1] * n[0] + E[3] * n[1] + E[4] * n[2],
+                              E[2] * n[0] + E[4] * n[1] + E[5] * n[2]};
+        const double qa = n[0] * En[0] + n[1] * En[1] + n[2] * En[2];
+        const double Eii = E[sidx[ii][ii]], Eij = E[sidx[ii][jj]], Ejj = E[sidx[jj][jj]], Eni = En[ii], Enj = En[jj];
+        const double n0 = n[0], n1 = n[1], n2 = n[2];
+        const double pp[2][2] = {{gg, -A}, {C, -gg}};
+        for (int li = 0; li < 2; ++li) {
+            const double pi_ = pp[li][0], pj_ = pp[li][1];
+            double pv[3];
+            pv[kk] = 0.0, pv[ii] = pi_, pv[jj] = pj_;
+            const double pv0 = pv[0], pv1 = pv[1], pv2 = pv[2];
+            const double qb = pi_ * Eni + pj_ * Enj;
+            const double qc = pi_ * (pi_ * Eii + 2.0 * pj_ * Eij) + pj_ * pj_ * Ejj;
+            double qd = qb * qb - qa * qc;
+            if (qd < 0.0) {
+                /* complex points, unless tangent to rounding (the double point starts Gauss-Newton) */
+                if (qd < -1e-6 * (qb * qb + fabs(qa * qc)))
+                    continue;
+                qd = 0.0;
+            }
+            const double qg = qb + copysign(sqrt(qd), qb);
+            /* (qa x + qg y)(qg x + qc y) = qg * form: roots (x, y) = (qg, -qa) and (qc, -qg) */
+            const double xy[2][2] = {{qg, -qa}, {qc, -qg}};
+            for (int sI = 0; sI < 2; ++sI) {
+                const double x = xy[sI][0], y = xy[sI][1];
+                /* Lambda = x n + y p (p_k = 0: one product is zero, none is indexed) */
+                const double L0 = x * n0 + y * pv0, L1 = x * n1 + y * pv1, L2 = x * n2 + y * pv2;
+                /* the +- pair: only the sign that puts all three points in front can be kept */
+                if (!(L0 * L1 > 0.0 && L0 * L2 > 0.0))
+                    continue;
+                /* scale from the distances: sum_ij L^T M_ij L = (s12 + s13 + s23) / kappa^2, the forms
+                 * written with d_ij (no cancellation for narrow fields of view) */
+                const double u01 = L0 - L1, u02 = L0 - L2, u12 = L1 - L2;
+                const double mq = u01 * u01 + u02 * u02 + u12 * u12 + 2.0 * (dd[0] * L0 * L1 + dd[1] * L0 * L2 + dd[2] * L1 * L2);
+                if (!(mq > 0.0))
+                    continue;
+                const double kap = copysign(sqrt(ssum / mq), L0);
+                init[ninit][0] = kap * L0, init[ninit][1] = kap * L1, init[ninit][2] = kap * L2;
+                ninit++;
+            }
+        }
+        goto candidates;
+    }
 
+    const double ui = -n[ii] / n[kk], vj = -n[jj] / n[kk];
+    double lines[2][3];
+    lines[0][ii] = A, lines[0][jj] = gg, lines[0][kk] = A * ui + gg * vj;
+    lines[1][ii] = gg, lines[1][jj] = C, lines[1][kk] = gg * ui + C * vj;
     for (int li = 0; li < 2; ++li) {
         const double *l = lines[li];
         /* the plane l . Lambda = 0 by the two coordinates other than its largest, mm:
@@ -613,67 +758,45 @@ candidates:
                 continue;
             found[count][0] = lam[0], found[count][1] = lam[1], found[count][2] = lam[2];
 
-            /* camera frame B_c from P_i = l_i f_i, built like B_w (the normal from the same two edges).
-             * With the distances reproduced to rounding (conv == 2) |P2 - P1| is the world edge, whose
-             * norm is reused; the normal is normalised by its own (the area of a thin triangle is less
-             * accurate than its edges). */
-            double P[3][3];
-            for (int i = 0; i < 3; ++i)
-                for (int m = 0; m < 3; ++m)
-                    P[i][m] = lam[i] * f[i][m];
-            double c12[3], c13[3], c23[3], bc[3][3];
-            for (int m = 0; m < 3; ++m)
-                c12[m] = P[1][m] - P[0][m], c13[m] = P[2][m] - P[0][m], c23[m] = P[2][m] - P[1][m];
-            {
-                const double *ca = lg == 0 ? c13 : c12, *cb = lg == 2 ? c13 : c23;
-                bc[2][0] = ca[1] * cb[2] - ca[2] * cb[1];
-                bc[2][1] = ca[2] * cb[0] - ca[0] * cb[2];
-                bc[2][2] = ca[0] * cb[1] - ca[1] * cb[0];
-            }
-            {
-                const double i1 = conv == 2 ? inv12 : 1.0 / sqrt(c12[0] * c12[0] + c12[1] * c12[1] + c12[2] * c12[2]);
-                const double i3 = 1.0 / sqrt(bc[2][0] * bc[2][0] + bc[2][1] * bc[2][1] + bc[2][2] * bc[2][2]);
-                for (int m = 0; m < 3; ++m)
-                    bc[0][m] = c12[m] * i1, bc[2][m] *= i3;
-            }
-            bc[1][0] = bc[2][1] * bc[0][2] - bc[2][2] * bc[0][1];
-            bc[1][1] = bc[2][2] * bc[0][0] - bc[2][0] * bc[0][2];
-            bc[1][2] = bc[2][0] * bc[0][1] - bc[2][1] * bc[0][0];
-            /* the pose in locals (no aliasing with the inputs), written out once validated */
-            struct {
-                double R[9], t[3];
-            } pz, *out = &pz;
-            for (int r = 0; r < 3; ++r)
-                for (int q = 0; q < 3; ++q)
-                    out->R[3 * r + q] = bc[0][r] * bw[0][q] + bc[1][r] * bw[1][q] + bc[2][r] * bw[2][q];
-            /* t = P_k - R X_k at the point with the smallest |X_k| (ka): its rounding, eps (|X_k| +
-             * |P_k|), is what every other point sees (a centroid would carry that of a far point), and
-             * |X_k| + |P_k| <= |X_k| + |P_j| + |X_k - X_j| <= 3 (|X_j| + |P_j|) for every j */
-            for (int r = 0; r < 3; ++r)
-                out->t[r] = sc * P[ka][r] -
-                            (out->R[3 * r] * X[3 * ka] + out->R[3 * r + 1] * X[3 * ka + 1] + out->R[3 * r + 2] * X[3 * ka + 2]);
+            double Rz[9], tz[3];
+            double b02[6];
+            frame_pose(lam, f, bw, lg, conv == 2 ? inv12 : 0.0, sc, X + 3 * ka, ka, Rz, tz, b02);
             /* Validation (issue 7, the contract): R orthonormal to 1e-9 and every point on its bearing
              * and in front, |(R X_i + t) x f_i|^2 <= 1e-18 |R X_i + t|^2 + (64 eps (|X_i| + |t|))^2 (the
              * second term the rounding of R X_i + t itself, which no pose in doubles avoids). A candidate
              * that fails (extreme scenes where the depths are not resolved) is dropped. R = B_c B_w^T
              * is orthonormal to the accuracy of the two frames, whose third rows are cross products
              * of the other two: so |b0|^2 = |b2|^2 = 1 and b0 . b2 = 0 to 1e-10 for both frames
-             * (B_w checked once, wok) bound |R^T R - I| by 1e-9. The anchor point k is on its bearing
-             * by construction (P_k = l_k f_k, l_k > 0) up to that rounding, so the other two are tested. */
+             * (B_w checked once, wok, where needed) bound |R^T R - I| by 1e-9. */
             {
-                const double n0 = bc[0][0] * bc[0][0] + bc[0][1] * bc[0][1] + bc[0][2] * bc[0][2];
-                const double n2 = bc[2][0] * bc[2][0] + bc[2][1] * bc[2][1] + bc[2][2] * bc[2][2];
-                const double o02 = bc[0][0] * bc[2][0] + bc[0][1] * bc[2][1] + bc[0][2] * bc[2][2];
-                int ok = wok && fabs(n0 - 1.0) <= 1e-10 && fabs(n2 - 1.0) <= 1e-10 && fabs(o02) <= 1e-10;
-                const double *R = out->R;
-                const double tn = MAXD(fabs(out->t[0]), MAXD(fabs(out->t[1]), fabs(out->t[2])));
-                ok = ok && on_bearing(R, out->t, X + 3 * ko[0], f[ko[0]], xn[ko[0]] + tn) &&
-                     on_bearing(R, out->t, X + 3 * ko[1], f[ko[1]], xn[ko[1]] + tn);
-                if (!ok)
+                /* |t|_1 >= |t|_max, and NaN or Inf if t is not finite: t overflows when a point is near
+                 * DBL_MAX (fuzz: |X| = 1.8e308 returned t = inf) */
+                const double t1n = fabs(tz[0]) + fabs(tz[1]) + fabs(tz[2]);
+                if (!(t1n < INFINITY)) /* (a NaN in R reaches t) */
                     continue;
+                const double lmin = MIND(lam[0], MIND(lam[1], lam[2])), lmax = MAXD(lam[0], MAXD(lam[1], lam[2]));
+                /* Cheaply when it is provable (see val_shape above): with the three distances reproduced
+                 * to rounding, |R X_i + t - sc P_i| <= B = 100 eps (sc (L + l_max) kappa^2 + |X|_max +
+                 * |t|_max), and B <= 0.35e-9 sc l_min implies the contract for every point (|(R X_i + t)
+                 * x f_i| <= |R X_i + t - sc l_i f_i| <= 1e-9 |R X_i + t|, and (R X_i + t) . f_i > 0). It
+                 * also implies the frame test: |b2| = 1 to rounding by its normalisation; b0 . b2 is
+                 * rounding, <= 4 eps (kappa + l_max / |e12|) < 1e-11 (kappa < 126 here); |b0|^2 - 1
+                 * = r12 / s12 plus 16 eps l_max / |e12| (the bearings are unit only to rounding), < 4e-11
+                 * for l_max / |e12| <= 1e4. Otherwise the frame is tested and the two points other than
+                 * the anchor (on its bearing by construction, P_k = l_k f_k) are tested directly. */
+                if (!(conv == 2 && val_shape * (Lr + lmax) + val_round * (xall + t1n) <= lmin && lmax * inv12 <= 1e4)) {
+                    if (wok < 0) {
+                        const double bw02[6] = {bw[0][0], bw[0][1], bw[0][2], bw[2][0], bw[2][1], bw[2][2]};
+                        wok = frame_ok(bw02);
+                    }
+                    const double tn = MAXD(fabs(tz[0]), MAXD(fabs(tz[1]), fabs(tz[2])));
+                    if (!(wok && frame_ok(b02) && on_bearing(Rz, tz, X + 3 * ko[0], f[ko[0]], xn[ko[0]] + tn) &&
+                          on_bearing(Rz, tz, X + 3 * ko[1], f[ko[1]], xn[ko[1]] + tn)))
+                        continue;
+                }
             }
-            memcpy(poses[count].R, pz.R, sizeof pz.R);
-            memcpy(poses[count].t, pz.t, sizeof pz.t);
+            memcpy(poses[count].R, Rz, sizeof Rz);
+            memcpy(poses[count].t, tz, sizeof tz);
             count++;
         }
     }

@@ -421,6 +421,200 @@ START_TEST(test_status)
 }
 END_TEST
 
+/* The validation contract of cpose_p3p (gp3p.h), evaluated in long double on a returned pose:
+ * |R^T R - I| <= 1e-9, and for each point (R X_i + t) . f_i > 0 and
+ * |(R X_i + t) x f_i|^2 <= 1e-18 |R X_i + t|^2 + (64 eps (|X_i|_max + |t|_max))^2 with f_i = F_i / |F_i|.
+ * Returns the largest ratio lhs / rhs over the three points (<= 1 passes), +inf if a point is behind,
+ * R is not a rotation or the pose is not finite. */
+static double contract_ratio(const cpose_pose *p, const double X[9], const double F[9])
+{
+    for (int e = 0; e < 9; ++e)
+        if (!isfinite(p->R[e]) || (e < 3 && !isfinite(p->t[e])))
+            return INFINITY;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+            long double d = -(long double)(a == b);
+            for (int k = 0; k < 3; ++k)
+                d += (long double)p->R[3 * k + a] * p->R[3 * k + b];
+            if (fabsl(d) > 1e-9L)
+                return INFINITY;
+        }
+    const double tn = fmax(fabs(p->t[0]), fmax(fabs(p->t[1]), fabs(p->t[2])));
+    double worst = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        long double q[3], f[3], fn = 0.0L;
+        for (int r = 0; r < 3; ++r) {
+            q[r] = (long double)p->R[3 * r] * X[3 * i] + (long double)p->R[3 * r + 1] * X[3 * i + 1] +
+                   (long double)p->R[3 * r + 2] * X[3 * i + 2] + p->t[r];
+            f[r] = F[3 * i + r];
+            fn += f[r] * f[r];
+        }
+        fn = sqrtl(fn);
+        for (int r = 0; r < 3; ++r)
+            f[r] /= fn;
+        const long double cx = q[1] * f[2] - q[2] * f[1], cy = q[2] * f[0] - q[0] * f[2], cz = q[0] * f[1] - q[1] * f[0];
+        if (!(q[0] * f[0] + q[1] * f[1] + q[2] * f[2] > 0.0L))
+            return INFINITY;
+        const double xn = fmax(fabs(X[3 * i]), fmax(fabs(X[3 * i + 1]), fabs(X[3 * i + 2])));
+        const long double rt = 64.0L * DBL_EPSILON * ((long double)xn + tn);
+        const long double rhs = 1e-18L * (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) + rt * rt;
+        const double ratio = (double)((cx * cx + cy * cy + cz * cz) / rhs);
+        worst = fmax(worst, ratio);
+    }
+    return worst;
+}
+
+/* Bearings that come from no pose in particular: random world triangles and random bearings. Every
+ * real P3P solution in front satisfies the equations exactly, so the solution sets (including empty
+ * ones: no real degenerate member with two real lines, lines that miss the conic, all candidates
+ * behind) must match the independent gP3P route (central rays, front only, PEP14 root finder), and
+ * every returned pose must satisfy the validation contract. */
+START_TEST(test_random_bearings_vs_gp3p)
+{
+    tu_rng g;
+    tu_seed(&g, 3308);
+    enum { T = 3000 };
+    int same = 0, hist[5] = {0};
+    const double O[9] = {0};
+    for (int k = 0; k < T; ++k) {
+        double X[9], F[9];
+        cpose_pose a[4], b[8];
+        for (int e = 0; e < 9; ++e)
+            X[e] = tu_range(&g, -250, 250);
+        for (int i = 0; i < 3; ++i) { /* bearings within 55 degrees of +z (a camera's field of view) */
+            F[3 * i] = tu_range(&g, -1, 1), F[3 * i + 1] = tu_range(&g, -1, 1), F[3 * i + 2] = 1.0;
+        }
+        const int na = cpose_p3p(X, F, a);
+        ck_assert_int_ge(na, 0);
+        hist[na]++;
+        for (int i = 0; i < na; ++i)
+            ck_assert_msg(contract_ratio(&a[i], X, F) <= 1.0, "instance %d pose %d", k, i);
+        const int nb = cpose_gp3p_rays(X, O, F, CPOSE_FRONT_ONLY | CPOSE_GP3P_PEP14, b);
+        if (nb < 0)
+            continue;
+        int ok = na == nb;
+        for (int i = 0; i < na && ok; ++i)
+            ok = best_match(b, nb, a[i].R, a[i].t, 250.0, NULL) < 1e-7;
+        same += ok;
+    }
+    printf("p3p random bearings vs gp3p_rays: same solution sets on %d/%d (p3p counts 0:%d 1:%d 2:%d 3:%d 4:%d)\n",
+           same, T, hist[0], hist[1], hist[2], hist[3], hist[4]);
+    ck_assert_int_gt(hist[0], 0); /* the empty case is exercised */
+    ck_assert_int_ge(same, T - T / 200);
+}
+END_TEST
+
+/* Every returned pose satisfies the validation contract, on scene families that exercise both ways
+ * the solver validates a pose: the cheap proof from the distance residuals (well-conditioned
+ * triangles, depths comparable to the scene) and the direct test of the points (thin triangles,
+ * points near the camera, coordinates far from the origin, narrow fields of view, extreme scales,
+ * a point far from the other two). The ground truth must also be found in the well-posed families. */
+START_TEST(test_validation_contract)
+{
+    tu_rng g;
+    tu_seed(&g, 3306);
+    enum { T = 2000, NF = 8 };
+    static const char *fam[NF] = {"cube", "thin", "near camera", "world offset", "narrow", "far-ish", "scale", "bearing scale"};
+    for (int fi = 0; fi < NF; ++fi) {
+        int miss = 0, poses_total = 0;
+        double worst = 0.0;
+        for (int k = 0; k < T; ++k) {
+            double R[9], t[3], X[9], F[9], P[9];
+            cpose_pose poses[4];
+            tu_rotation(&g, R);
+            double sc = 1.0;
+            for (int c = 0; c < 3; ++c)
+                t[c] = tu_range(&g, -250, 250);
+            for (int e = 0; e < 9; ++e)
+                P[e] = tu_range(&g, -250, 250);
+            if (fi == 1) { /* third point off the line of the others by 1e-1 .. 1e-3 of the size */
+                const double h = pow(10.0, tu_range(&g, -3, -1)), u = tu_range(&g, -0.3, 1.3);
+                for (int c = 0; c < 3; ++c)
+                    P[6 + c] = P[c] + u * (P[3 + c] - P[c]) + h * tu_range(&g, -250, 250);
+            } else if (fi == 2) { /* one point 1e-1 .. 1e-4 of the scene from the camera */
+                const double m = pow(10.0, tu_range(&g, -4, -1));
+                for (int c = 0; c < 3; ++c)
+                    P[3 * (k % 3) + c] *= m;
+            } else if (fi == 3) { /* the scene far from the world origin */
+                const double o = pow(10.0, tu_range(&g, 3, 12));
+                for (int c = 0; c < 3; ++c)
+                    t[c] = o * tu_range(&g, -1, 1);
+            } else if (fi == 4) { /* a triangle of size 1 at distance 1e2 .. 1e5 */
+                const double d = pow(10.0, tu_range(&g, 2, 5));
+                for (int i = 0; i < 3; ++i)
+                    P[3 * i] = tu_range(&g, -0.5, 0.5), P[3 * i + 1] = tu_range(&g, -0.5, 0.5),
+                    P[3 * i + 2] = d + tu_range(&g, 0, 1);
+            } else if (fi == 5) { /* one point 1e1 .. 1e3 times further than the others */
+                const double m = pow(10.0, tu_range(&g, 1, 3));
+                for (int c = 0; c < 3; ++c)
+                    P[3 * (k % 3) + c] *= m;
+            } else if (fi == 6) { /* the whole scene scaled by 1e-150 .. 1e150 */
+                sc = pow(10.0, tu_range(&g, -150, 150));
+                for (int e = 0; e < 9; ++e)
+                    P[e] *= sc;
+                for (int c = 0; c < 3; ++c)
+                    t[c] *= sc;
+            }
+            for (int i = 0; i < 3; ++i) {
+                const double bs = fi == 7 ? pow(10.0, tu_range(&g, -100, 100)) : 1.0;
+                for (int c = 0; c < 3; ++c) {
+                    F[3 * i + c] = P[3 * i + c] * bs;
+                    X[3 * i + c] = R[c] * (P[3 * i] - t[0]) + R[3 + c] * (P[3 * i + 1] - t[1]) +
+                                   R[6 + c] * (P[3 * i + 2] - t[2]);
+                }
+            }
+            const int n = cpose_p3p(X, F, poses);
+            ck_assert_int_ge(n, 0);
+            poses_total += n;
+            for (int i = 0; i < n; ++i) {
+                const double r = contract_ratio(&poses[i], X, F);
+                worst = fmax(worst, r);
+                ck_assert_msg(r <= 1.0, "%s instance %d pose %d violates the contract (ratio %.3e)", fam[fi], k, i, r);
+            }
+            if (!(best_match(poses, n, R, t, 250.0 * sc, NULL) < 1e-6))
+                miss++;
+        }
+        printf("p3p contract, %-13s: %5d poses, worst residual / tolerance %.3e, ground truth missed %d / %d\n", fam[fi],
+               poses_total, worst, miss, T);
+        /* the well-posed families must find the ground truth (thin triangles and near-camera points
+         * lose eps (L / h)^2 and eps L / l, narrow views eps d^2 / size^2, and coordinates 1e12 from the
+         * origin carry eps 1e12 into the world edges: not asserted there) */
+        if (fi == 0 || fi == 5 || fi == 6 || fi == 7)
+            ck_assert_int_le(miss, T / 1000);
+    }
+}
+END_TEST
+
+/* Coordinates near DBL_MAX (fuzz_gp3p, entry p3p, recorded in tests/fuzz/regressions/gp3p): world points
+ * at -1.8e308 and 1e300 gave a pose with t = inf. Now: no pose, or finite poses within the contract. */
+START_TEST(test_huge_coordinates)
+{
+    const double X[9] = {-0.375, -10.75, 0, 0, 0, -DBL_MAX, 1e300, 0, -DBL_MAX};
+    const double F[9] = {1e300, 0.67485116723947991, 1e-154, 1e8, -1.6981937216748522, -1.9035614494129898,
+                         0.7106096484973109, 1.6760798761959463, 1.9990339357458844};
+    cpose_pose poses[4];
+    int n = cpose_p3p(X, F, poses);
+    ck_assert_msg(n >= 0 || n == CPOSE_ERR_DEGENERATE, "status %d", n);
+    for (int i = 0; i < n; ++i)
+        ck_assert(contract_ratio(&poses[i], X, F) <= 1.0);
+    /* random scenes with one coordinate replaced by +-(0.25 .. 1) DBL_MAX */
+    tu_rng g;
+    tu_seed(&g, 3307);
+    int returned = 0;
+    for (int k = 0; k < 3000; ++k) {
+        double R[9], t[3], Y[9], B[9];
+        instance(&g, 250.0, 0.0, R, t, Y, B);
+        Y[k % 9] = (k & 1 ? -1.0 : 1.0) * DBL_MAX * tu_range(&g, 0.25, 1.0);
+        n = cpose_p3p(Y, B, poses);
+        ck_assert_msg(n >= 0 || n == CPOSE_ERR_DEGENERATE, "status %d", n);
+        for (int i = 0; i < n; ++i)
+            ck_assert_msg(contract_ratio(&poses[i], Y, B) <= 1.0, "instance %d pose %d", k, i);
+        returned += n > 0 ? n : 0;
+    }
+    printf("p3p coordinates near DBL_MAX: %d poses returned on 3000 scenes, all within the contract\n", returned);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("p3p");
@@ -433,6 +627,9 @@ int main(void)
     tcase_add_test(tc, test_known_answer);
     tcase_add_test(tc, test_deterministic_and_scaling);
     tcase_add_test(tc, test_status);
+    tcase_add_test(tc, test_validation_contract);
+    tcase_add_test(tc, test_huge_coordinates);
+    tcase_add_test(tc, test_random_bearings_vs_gp3p);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
