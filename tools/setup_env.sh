@@ -21,7 +21,8 @@ if [ -n "$missing" ]; then
 fi
 
 PY="${CPOSE_PYTHON_BOOTSTRAP:-python3}"
-if ! "$PY" -m venv --help >/dev/null 2>&1; then   # Debian's own python3 needs python3-venv
+# Debian's own python3 needs python3-venv: `-m venv --help` works without it, ensurepip does not.
+if ! "$PY" -c "import ensurepip" >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null
 fi
 VENV="$ROOT/.venv"

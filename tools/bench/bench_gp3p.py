@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.join(HERE, "..", "..", "bindings", "python"))
 
 import cpose  # noqa: E402
 from cpose._common import dptr, ffi, lib  # noqa: E402
+from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 try:
     import poselib
@@ -149,12 +150,13 @@ def same_sets(RA, tA, cA, RB, tB, cB, tol=FAIL_TOL):
 CHUNK = 10  # short chunks: each fits in one scheduler slice on the loaded machine
 
 
-def timed(fn, sl):
+def timed(fn, sl, desc=None):
     """Run fn(i) for i in sl; per-call time = median over chunks of CHUNK calls of the chunk time /
     CHUNK (the machine is shared: the median discards chunks that were preempted)."""
     out, per = [], []
     sl = list(sl)
-    for c0 in range(0, len(sl), CHUNK):
+    desc = desc or sys._getframe(1).f_code.co_name  # the caller (run_poselib_gp3p, ...) names the bar
+    for c0 in progress(range(0, len(sl), CHUNK), desc, total=len(sl), step=CHUNK):
         chunk = sl[c0:c0 + CHUNK]
         t0 = time.perf_counter()
         for i in chunk:
@@ -338,7 +340,7 @@ def interleaved_timing(rng, n, res, log):
         fns["cv2.solveP3P"] = lambda i: cv2.solveP3P(Pc[i], Bc[i][:, :2] / Bc[i][:, 2:3], K, None,
                                                      flags=cv2.SOLVEPNP_P3P)
     per = {k: [] for k in fns}
-    for c0 in range(0, n, CHUNK):
+    for c0 in progress(range(0, n, CHUNK), "interleaved timing", total=n, step=CHUNK):
         for name, fn in fns.items():
             t0 = time.perf_counter()
             for i in range(c0, min(n, c0 + CHUNK)):

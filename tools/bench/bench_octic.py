@@ -29,6 +29,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "bindings", "python"))
 
 import cpose  # noqa: E402
+from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 try:
     import poselib
@@ -80,7 +81,7 @@ def main():
     methods = ["octic", "pep14"]
     stats = {m: dict(err=[], fail=0, nsol=0, nfront=0, time=0.0) for m in methods + (["poselib"] if poselib else [])}
     same = 0
-    for k in range(n):
+    for k in progress(range(n), "octic / pep14 / poselib"):
         Xk, Ok, Dk = np.ascontiguousarray(X[k]), np.ascontiguousarray(O[k]), np.ascontiguousarray(D[k])
         sets = {}
         for m in methods:

@@ -28,6 +28,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "bindings", "python"))
 
 import cpose  # noqa: E402
+from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 try:
     import poselib
@@ -95,7 +96,7 @@ def call_fn(name):
 def evaluate(name, insts, ref_sets=None):
     fn = {"cpose": run_cpose, "poselib": run_poselib, "cv2": run_cv2}[name]
     errs, fails, counts, same, sets = [], 0, [], 0, []
-    for k, d in enumerate(insts):
+    for k, d in enumerate(progress(insts, f"{name} accuracy")):
         sols = fn(d)
         sets.append(sols)
         counts.append(len(sols))
@@ -131,7 +132,7 @@ def time_per_call(name, insts, reps):
         prep.append(e)
     fn = call_fn(name)
     per = []
-    for _ in range(reps):
+    for _ in progress(range(reps), f"{name} timing"):
         t0 = time.perf_counter()
         for e in prep:
             fn(e)

@@ -26,6 +26,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "binding
 
 import cpose  # noqa: E402
 import vgg_data  # noqa: E402
+from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 try:
     import cv2
@@ -165,7 +166,7 @@ def synthetic(trials, seed):
     for N in (7, 8, 9, 12):
         cfgs = [config(rng, N) for _ in range(trials)]
         res = {}
-        for name, f in METHODS:
+        for name, f in progress(METHODS, f"relpose synthetic N={N} (methods)"):
             er, et, ts, fails = [], [], [], 0
             for x1, x2, R, t in cfgs:
                 t0 = time.perf_counter()
@@ -206,7 +207,7 @@ def real_data(use_shared):
     else:
         src = [(n, i, j, dict(p1=d["p1"], p2=d["p2"], K1=d["K1"], K2=d["K2"], R=d["R"], t=d["t"]))
                for n, i, j, d in vgg_data.shipped_pairs()]
-    for name, i, j, p in src:
+    for name, i, j, p in progress(src, "relpose real pairs"):
         x1 = cpose.normalize_points(p["K1"], p["p1"])
         x2 = cpose.normalize_points(p["K2"], p["p2"])
         N = len(x1)
@@ -244,7 +245,7 @@ def timing_8pt(reps=20000, batches=15, seed=7):
 
     def run(fn):
         ts = []
-        for _ in range(batches):
+        for _ in progress(range(batches), "8-point timing (batches)"):
             t0 = time.perf_counter()
             for _ in range(reps):
                 fn()

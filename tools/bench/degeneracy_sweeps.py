@@ -41,6 +41,7 @@ _DEV = os.path.join(ROOT, "bindings", "python")
 if any(f.startswith("_cpose") for f in os.listdir(os.path.join(_DEV, "cpose"))):
     sys.path.insert(0, _DEV)  # the in-place development build, else the installed package
 import cpose  # noqa: E402
+from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 DELTAS = [10.0 ** -k for k in range(0, 16)]
 EQ_TOL = 1e-6
@@ -111,7 +112,7 @@ def sweep_gp3p(rng, trials, kind):
     out = {}
     for solver in (("gp3p",) if kind == "plane_origin" else ("gp3p", "p3p")):
         rows = []
-        for delta in DELTAS:
+        for delta in progress(DELTAS, f"{kind} sweep, {solver} (deltas)"):
             n_err = n_ok = n_wrong = 0
             errs = []
             for _ in range(trials):
@@ -174,7 +175,7 @@ def row(delta, trials, n_err, n_ok, n_wrong, errs):
 # ---- known plane: pi_0 -> 0 ---------------------------------------------------------------------------
 def sweep_known_plane(rng, trials):
     rows = []
-    for delta in DELTAS:
+    for delta in progress(DELTAS, "known-plane sweep (deltas)"):
         n_err = n_ok = n_wrong = 0
         errs = []
         for _ in range(trials):
@@ -222,7 +223,7 @@ def sweep_baseline(rng, trials, sdp_trials):
     for method in ("lin", "emmg", "sdp"):
         rows = []
         nt = sdp_trials if method == "sdp" else trials
-        for delta in DELTAS:
+        for delta in progress(DELTAS, f"baseline sweep, {method} (deltas)"):
             n_err = n_ok = n_wrong = 0
             errs = []
             for _ in range(nt):

@@ -31,12 +31,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import bench_gp3p as bg  # noqa: E402  (instance generator, peers and metrics of the gP3P benchmark)
-
-try:
-    from tqdm import tqdm
-except ImportError:  # pragma: no cover
-    def tqdm(x, **_):
-        return x
+from progress import progress  # noqa: E402  (tools/bench/progress.py; bg.timed shows one bar per solver)
 
 PAPER_TABLE1 = {  # Chesi Table I, mean eps_r / eps_t (rad)
     "LIN": {7: (.391, .353), 8: (.324, .282), 9: (.192, .153), 12: (.122, .083)},
@@ -62,7 +57,7 @@ def point_error(Rs, ts, counts, I):
 
 def run_list(fn, n, label):
     out = []
-    for i in tqdm(range(n), desc=label, leave=False):
+    for i in progress(range(n), label):
         out.append(fn(i))
     return out
 
@@ -75,7 +70,8 @@ def gp3p_figures(n, outdir, seed):
     series["cpose gp3p (default)"] = (R, t, c)
     for method in ("pep14", "octic"):
         out, tm = bg.timed(lambda i: [(p.R, p.t) for p in bg.cpose.gp3p_rays(I["pw"][i], I["x"][i], I["d"][i],
-                                                                             method=method)], range(n))
+                                                                             method=method)], range(n),
+                           desc=f"cpose gp3p {method}")
         series[f"cpose gp3p {method}"] = bg.pad(out, 8)
         timing[f"cpose gp3p {method}"] = tm
     if bg.poselib is not None:

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Every benchmark of the solver issues in one command; JSON and PNG figures go to results/.
 #   tools/bench/run_all.sh [quick|full]
-# quick (default): reduced trial counts (~15 min on 2 cores); full: the issues' counts (1e5-1e6
-# trials, an hour or more). Peers (poselib, opencv-python-headless, cvxpy/Clarabel) come from PyPI.
+# quick (default): reduced trial counts (about 6 min on the 2-core VM); full: the issues' counts
+# (1e5-1e6 trials; 37 min there, 24 of them the SDP against Clarabel). Peers (poselib,
+# opencv-python-headless, cvxpy/Clarabel) come from PyPI.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$ROOT"
 MODE="${1:-quick}"
+START=$SECONDS
+hms() { printf '%02d:%02d:%02d' $(($1 / 3600)) $(($1 % 3600 / 60)) $(($1 % 60)); }
 tools/setup_env.sh bench
 PY="$ROOT/.venv/bin/python"
 BUILD="$ROOT/build-bench"
@@ -19,9 +22,15 @@ cmake --build "$BUILD" -j "$(nproc)" >/dev/null || { echo "build failed"; exit 1
 
 if [ "$MODE" = full ]; then T=100000; TH=1000000; TR=100; TS=100; TF=100000; else T=10000; TH=100000; TR=100; TS=20; TF=10000; fi
 failed=()
+NSTEPS=$(grep -c '^step ' "${BASH_SOURCE[0]}")   # the step lines below
+K=0
+# The Python loops draw a live progress bar (tools/bench/progress.py) on the terminal when there is
+# one, while their logs get only a few plain lines.
+if [ -t 1 ] && [ -z "${CPOSE_PROGRESS_TTY:-}" ] && (: > /dev/tty) 2>/dev/null; then export CPOSE_PROGRESS_TTY=/dev/tty; fi
 step() {  # step NAME command...
   local name="$1"; shift
-  echo "== $name: $*"
+  K=$((K + 1))
+  echo "== [step $K of $NSTEPS, elapsed $(hms $((SECONDS - START)))] $name: $*"
   local t0=$SECONDS
   if "$@" > "$OUT/$name.log" 2>&1; then
     echo "   ok ($((SECONDS - t0)) s), log: results/$name.log"
@@ -47,4 +56,5 @@ step sweeps          "$PY" tools/bench/degeneracy_sweeps.py --trials "$TR"
 step threads         "$BUILD/thread_stress" 100000
 step figures         "$PY" tools/bench/figures.py --trials "$TF" --results "$OUT"
 echo
+echo "wall time $(hms $((SECONDS - START))) ($MODE)"
 if [ ${#failed[@]} -eq 0 ]; then echo "all benchmarks ran; results in results/"; else echo "failed: ${failed[*]}"; exit 1; fi
