@@ -127,7 +127,7 @@ START_TEST(test_decompose_random_nopts)
     tu_worst wt = { "decompose: true motion among 4 (scale-aware)", 0, 0 };
     tu_worst wr = { "decompose: recomposition |R + t n^T - H/s2|", 0, 0 };
     long neg = 0;
-    for (int it = 0; it < 100000; ++it) {
+    for (int it = 0, nit = tu_trials(100000); it < nit; ++it) {
         scene S;
         scene_random(&g, &S, -6, 3, +1, 0);
         if (cpose_mat3_det(S.H) < 0) ++neg;
@@ -153,7 +153,7 @@ START_TEST(test_decompose_random_nopts)
             }
         }
     }
-    ck_assert(neg > 5000); /* the sweep really contains cameras on opposite sides of the plane */
+    ck_assert(neg > tu_trials(100000) / 20); /* the sweep really contains cameras on opposite sides of the plane */
     tu_worst_report(&wt);
     tu_worst_report(&wr);
 }
@@ -185,7 +185,7 @@ START_TEST(test_decompose_det_negative_opposite_sides)
     tu_rng g;
     tu_seed(&g, 103);
     tu_worst w = { "decompose: cameras on opposite sides (det H < 0)", 0, 0 };
-    for (int it = 0; it < 2000; ++it) {
+    for (int it = 0, nit = tu_trials(2000); it < nit; ++it) {
         double R[9], n[3], C2[3], t[3], u[3];
         tu_unit3(&g, n);
         double d = tu_range(&g, 0.5, 2);
@@ -226,7 +226,7 @@ START_TEST(test_decompose_points_each_sign)
     tu_seed(&g, 104);
     tu_worst w = { "decompose+pts: true motion among <=2, H and -H", 0, 0 };
     long ones = 0;
-    for (int it = 0; it < 50000; ++it) {
+    for (int it = 0, nit = tu_trials(50000); it < nit; ++it) {
         scene S;
         scene_random(&g, &S, -6, 3, (it & 1) ? 1 : -1, 8);
         cpose_homography_motion m[4], mm[4];
@@ -251,7 +251,7 @@ START_TEST(test_decompose_points_each_sign)
                 ck_assert(z1 > 0);
             }
     }
-    ck_assert(ones > 1000); /* the second solution is often eliminated by the points */
+    ck_assert(ones > tu_trials(50000) / 50); /* the second solution is often eliminated by the points */
     tu_worst_report(&w);
 }
 END_TEST
@@ -262,7 +262,7 @@ START_TEST(test_decompose_points_pinhole)
 {
     tu_rng g;
     tu_seed(&g, 105);
-    for (int it = 0; it < 2000; ++it) {
+    for (int it = 0, nit = tu_trials(2000); it < nit; ++it) {
         double R[9], t[3], n[3] = { tu_range(&g, -0.3, 0.3), tu_range(&g, -0.3, 0.3), -1 };
         double nn = cpose_vec3_norm(n);
         for (int k = 0; k < 3; ++k) n[k] /= nn;
@@ -305,7 +305,7 @@ START_TEST(test_decompose_points_majority_and_none)
 {
     tu_rng g;
     tu_seed(&g, 117);
-    for (int it = 0; it < 2000; ++it) {
+    for (int it = 0, nit = tu_trials(2000); it < nit; ++it) {
         scene S;
         scene_random(&g, &S, -2, 1, 1, 9);
         for (int k = 0; k < 3; ++k) S.x2[3 * 4 + k] = -S.x2[3 * 4 + k]; /* point 4 behind camera 2 */
@@ -409,7 +409,7 @@ START_TEST(test_decompose_ambiguity_planar_is_exact)
     int namb = 0, nsingle = 0, ntrue_first = 0;
     tu_worst we = { "ambiguous pair, planar: |x2^T [t]x R x1| / (|x1| |x2| |t|), both", 0, 0 };
     tu_worst wp = { "ambiguous pair, planar: |n^T X - d| / max(d, |X|), triangulated", 0, 0 };
-    for (int it = 0; it < 3000; ++it) {
+    for (int it = 0, nit = tu_trials(3000); it < nit; ++it) {
         twoview V;
         if (!twoview_make(&g, &V, 0.0, 0.0)) continue;
         double H[9], td[3];
@@ -464,7 +464,7 @@ START_TEST(test_decompose_ambiguity_planar_is_exact)
         }
     }
     /* the ambiguity is the common case for two cameras in front of a plane */
-    ck_assert(namb > 1000 && nsingle > 200);
+    ck_assert(3 * namb > tu_trials(3000) && 15 * nsingle > tu_trials(3000)); /* > 1000 and > 200 of 3000 */
     /* the order is left to the epipolar residuals, here rounding noise (reported, not a property) */
     printf("ambiguous (planar, exact): %d of %d scenes, true motion first in %d (%.1f %%)\n", namb, namb + nsingle,
            ntrue_first, 100.0 * ntrue_first / namb);
@@ -544,7 +544,7 @@ START_TEST(test_decompose_near_identity)
     tu_seed(&g, 107);
     tu_worst wr = { "near identity: rotation error", 0, 0 };
     tu_worst wt = { "near identity: |t/d - t0/d|", 0, 0 };
-    for (int it = 0; it < 5000; ++it) {
+    for (int it = 0, nit = tu_trials(5000); it < nit; ++it) {
         double R[9], t[3], n[3], u[3];
         tu_rotation_angle(&g, pow(10.0, tu_range(&g, -12, -3)), R);
         tu_unit3(&g, n);
@@ -584,7 +584,7 @@ START_TEST(test_decompose_translation_along_normal)
     tu_rng g;
     tu_seed(&g, 108);
     tu_worst w = { "translation along normal (+ tilt 1e-12..1e-2)", 0, 0 };
-    for (int it = 0; it < 20000; ++it) {
+    for (int it = 0, nit = tu_trials(20000); it < nit; ++it) {
         double R[9], n[3], a[3], t[3], p[3];
         tu_rotation(&g, R);
         tu_unit3(&g, n);
@@ -630,7 +630,7 @@ START_TEST(test_decompose_extreme_translations)
     tu_seed(&g, 109);
     tu_worst wl = { "large |t/d| in [1e2, 1e5]", 0, 0 };
     tu_worst ws = { "tiny |t/d| in [1e-12, 1e-6]", 0, 0 };
-    for (int it = 0; it < 20000; ++it) {
+    for (int it = 0, nit = tu_trials(20000); it < nit; ++it) {
         scene S;
         int large = it & 1;
         if (large) scene_random(&g, &S, 2, 5, 1, 0);
@@ -700,7 +700,7 @@ START_TEST(test_known_plane_random)
     tu_worst wr = { "known plane: rotation", 0, 0 };
     tu_worst wt = { "known plane: |t - t0| / (d max(1, |t0|/d))", 0, 0 };
     tu_worst wm = { "known plane, -H: R' X + t' = -(R X + t) on the plane", 0, 0 };
-    for (int it = 0; it < 100000; ++it) {
+    for (int it = 0, nit = tu_trials(100000); it < nit; ++it) {
         scene S;
         scene_random(&g, &S, -6, 3, 1, 3);
         /* the plane in any scaling and either orientation: (s n, s d) */
@@ -745,7 +745,7 @@ START_TEST(test_known_plane_matches_decomposition)
 {
     tu_rng g;
     tu_seed(&g, 111);
-    for (int it = 0; it < 5000; ++it) {
+    for (int it = 0, nit = tu_trials(5000); it < nit; ++it) {
         scene S;
         scene_random(&g, &S, -3, 2, 1, 0);
         cpose_pose pose;
@@ -769,7 +769,7 @@ START_TEST(test_known_plane_noisy_and_invalid)
 {
     tu_rng g;
     tu_seed(&g, 112);
-    for (int it = 0; it < 2000; ++it) {
+    for (int it = 0, nit = tu_trials(2000); it < nit; ++it) {
         scene S;
         scene_random(&g, &S, -2, 1, 1, 0);
         double Hn[9], sc = tu_norm(S.H, 9);
@@ -846,7 +846,7 @@ START_TEST(test_dlt_exact)
     tu_seed(&g, 113);
     static double x1[3 * 1000], x2[3 * 1000];
     tu_worst w4 = { "DLT exact, n = 4", 0, 0 }, wn = { "DLT exact, n = 5..1000", 0, 0 };
-    for (int it = 0; it < 3000; ++it) {
+    for (int it = 0, nit = tu_trials(3000); it < nit; ++it) {
         int n = (it % 3 == 0) ? 4 : 5 + (int)(tu_uniform(&g) * ((it % 30 == 1) ? 995 : 20));
         double scale = (it & 1) ? 1.0 : 1000.0, Ht[9], H[9];
         random_h_points(&g, n, scale, Ht, x1, x2);

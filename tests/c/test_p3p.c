@@ -350,7 +350,7 @@ START_TEST(test_deterministic_and_scaling)
 {
     tu_rng g;
     tu_seed(&g, 3304);
-    for (int k = 0; k < 500; ++k) {
+    for (int k = 0, nk = tu_trials(500); k < nk; ++k) {
         double R[9], t[3], X[9], F[9], F2[9];
         cpose_pose a[4], b[4], c[4];
         instance(&g, 250.0, 0.0, R, t, X, F);
@@ -518,7 +518,8 @@ START_TEST(test_validation_contract)
     for (int fi = 0; fi < NF; ++fi) {
         int miss = 0, poses_total = 0;
         double worst = 0.0;
-        for (int k = 0; k < T; ++k) {
+        const int nt = tu_trials(T);
+        for (int k = 0; k < nt; ++k) {
             double R[9], t[3], X[9], F[9], P[9];
             cpose_pose poses[4];
             tu_rotation(&g, R);
@@ -575,7 +576,7 @@ START_TEST(test_validation_contract)
                 miss++;
         }
         printf("p3p contract, %-13s: %5d poses, worst residual / tolerance %.3e, ground truth missed %d / %d\n", fam[fi],
-               poses_total, worst, miss, T);
+               poses_total, worst, miss, nt);
         /* the well-posed families must find the ground truth (thin triangles and near-camera points
          * lose eps (L / h)^2 and eps L / l, narrow views eps d^2 / size^2, and coordinates 1e12 from the
          * origin carry eps 1e12 into the world edges: not asserted there) */
@@ -601,7 +602,7 @@ START_TEST(test_huge_coordinates)
     tu_rng g;
     tu_seed(&g, 3307);
     int returned = 0;
-    for (int k = 0; k < 3000; ++k) {
+    for (int k = 0, nk = tu_trials(3000); k < nk; ++k) {
         double R[9], t[3], Y[9], B[9];
         instance(&g, 250.0, 0.0, R, t, Y, B);
         Y[k % 9] = (k & 1 ? -1.0 : 1.0) * DBL_MAX * tu_range(&g, 0.25, 1.0);
