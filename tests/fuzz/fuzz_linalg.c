@@ -6,6 +6,10 @@
  * ...), all relative to the data scale. */
 #include "fuzz_common.h"
 
+#ifndef DBL_TRUE_MIN /* C11; the harnesses are C99 */
+#define DBL_TRUE_MIN 4.9406564584124654e-324
+#endif
+
 static const char *const names[] = {
     "vec3_cross", "vec3_dot", "vec3_norm", "mat3_skew", "mat3_mul", "mat3_mul_tn", "mat3_mul_nt",
     "mat3_vec", "mat3_transpose", "mat3_det", "mat3_inv", "mat3_is_rotation", "rotation_angle",
@@ -244,7 +248,9 @@ static void do_svd(fz_in *in, int mode, uint64_t *seed, int nullsp)
             }
             nr = sqrt(nr);
             if (withV) {
-                FZ_REQUIRE(nr <= s[n - k + j] / am * (1 + 1e-8) + 1e-12 * (smax / am) * n,
+                /* + ulp of the subnormal range: a returned s below DBL_MIN carries an absolute
+                 * rounding of up to DBL_TRUE_MIN / 2 (all-subnormal input) */
+                FZ_REQUIRE(nr <= s[n - k + j] / am * (1 + 1e-8) + 1e-12 * (smax / am) * n + DBL_TRUE_MIN / am,
                            "null vector %d: |A b| = %.3e > s = %.3e", j, nr, s[n - k + j] / am);
             } else {
                 (void)smax;
@@ -259,7 +265,9 @@ static void do_svd(fz_in *in, int mode, uint64_t *seed, int nullsp)
         if (j >= m) FZ_REQUIRE(s[j] == 0, "s[%d] = %g should be 0 for m = %d", j, s[j], m);
         ss += (s[j] / am) * (s[j] / am);
     }
-    near(ss, fro, 1e-12 * fro * n + 1e-300, "sum s^2 = |A|_F^2");
+    /* singular values in the subnormal range are rounded to multiples of DBL_TRUE_MIN */
+    double sub = DBL_TRUE_MIN / am;
+    near(ss, fro, 1e-12 * fro * n + 1e-300 + n * sub * (2.0 * sqrt(fro) + sub), "sum s^2 = |A|_F^2");
     if (!withV) return;
     check_orthonormal_cols(V, n, n, 1e-12 * n, "svd V");
     for (int j = 0; j < n; ++j) {
@@ -269,7 +277,7 @@ static void do_svd(fz_in *in, int mode, uint64_t *seed, int nullsp)
             for (int l = 0; l < n; ++l) acc += A[i * n + l] / am * V[l * n + j];
             nr += acc * acc;
         }
-        near(sqrt(nr), s[j] / am, 1e-11 * (s[0] / am) * n + 1e-300, "|A v_j| = s_j");
+        near(sqrt(nr), s[j] / am, 1e-11 * (s[0] / am) * n + 1e-300 + sub, "|A v_j| = s_j");
     }
 }
 
