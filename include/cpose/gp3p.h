@@ -6,7 +6,7 @@
  * homography decomposition).
  * Two routes, the same solution sets (tools/bench/results/gp3p.md):
  *   default (no method flag) = CPOSE_GP3P_OCTIC: the quadrics intersected through a degree-8
- *     polynomial, the pose computed directly on the known plane (the fast route, 4-6x faster);
+ *     polynomial, the pose computed directly on the known plane (the fast route, 7-10x faster);
  *   CPOSE_GP3P_PEP14: the paper's four steps (14x14 polynomial eigenvalue problem, Ma et al.'s
  *     homography decomposition with the known plane selecting the solution, Theorem 1), with a
  *     final Gauss-Newton polish of every pose.
@@ -39,7 +39,7 @@ enum {
     CPOSE_GP3P_PEP14 = 2u,   /* the paper's route: 14x14 polynomial eigenvalue problem + Ma decomposition */
     CPOSE_GP3P_OCTIC = 4u,   /* the fast route (the default): degree-8 polynomial + direct known-plane pose */
     CPOSE_GP3P_POLISH = 8u   /* one Gauss-Newton step on the incidences for every pose (the PEP14 route always
-                              * does it): on the default route ~+44 % instructions, median error as PEP14's */
+                              * does it): on the default route ~+78 % instructions, median error as PEP14's */
 };
 
 int cpose_gp3p(const double points_world[9], const double line_dirs[9],

@@ -9,12 +9,16 @@
  *  - CPOSE_GP3P_PEP14, the paper's four steps: step 3 by the eigenproblem (quadrics_pep14.c), step 4
  *    by Ma et al.'s decomposition (eqs. 6-13, cpose_homography_decompose) with the unique solution
  *    selected by the known plane (cpose__gp3p_pose_ma), then a Gauss-Newton polish of every pose.
- *  - Default (no method flag) = CPOSE_GP3P_OCTIC, the fast route (issue 9): step 3 by the octic
- *    (quadrics_octic.c), step 4 directly on the known plane (cpose_homography_decompose_known_plane:
- *    R e = H e for in-plane directions, Procrustes; no eigen-decomposition). 4-6x faster, the same
- *    solution sets, the same failures (0 in 1e5); median rotation error 1.14e-15 against 9.1e-16 for
- *    PEP14, a difference due to PEP14's polish of every pose (+44 % instructions if done here too;
- *    tools/bench/results/gp3p.md).
+ *  - Default (no method flag) = CPOSE_GP3P_OCTIC, the fast route (issue 9, gp3p_fast): steps 1-2 in
+ *    the depths along the lines that the closed-form null space provides (cpose__gp3p_depth_space:
+ *    the same isometric (a, b, c), F1..F4 never formed), step 3 by the octic (quadrics_octic.c, roots
+ *    polished to rounding there), step 4 directly on the known plane from the three camera points
+ *    H p_i (R e = H e / lambda for in-plane directions, closed-form Procrustes, as
+ *    cpose_homography_decompose_known_plane does from H). 10x fewer instructions than PEP14
+ *    (13.5k vs 145k), the same solution sets, the same failures (0 in 1e5); median rotation error
+ *    1.05e-15 against 9.2e-16 for PEP14, the difference being PEP14's polish of every pose
+ *    (CPOSE_GP3P_POLISH here; tools/bench/results/gp3p.md). Option bits that change the route
+ *    (SVD null space, Ma's step 4) take the generic gp3p_solve with the octic.
  *
  * Hardening, each for a measured reason (tools/bench/results/gp3p.md):
  *  - Frames. The world frame is moved to the centroid of the points, scaled by their RMS spread s, and
@@ -58,6 +62,8 @@
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
+#include <string.h>
 
 #include <cpose/gp3p.h>
 #include <cpose/homography.h>
@@ -77,16 +83,29 @@ enum { GP3P_MAX_SOL = 8 };
 #define GP3P_REFINE_ABOVE 1e-13 /* pose Gauss-Newton when the algebraic pose is worse than this */
 #define GP3P_FAR 8.0 /* ... or when a point is farther than this (in units of s) from the camera frame origin */
 
-/* Step 0: validation and frames. */
+/* 1 if all n entries are finite (inline, called on every entry point): x - x is NaN for Inf and NaN;
+ * two independent sums so that the pair vectorises */
+static inline int gp3p_finite(const double *a, int n)
+{
+    double s0 = 0.0, s1 = 0.0;
+    int i = 0;
+    for (; i + 1 < n; i += 2) {
+        s0 += a[i] - a[i];
+        s1 += a[i + 1] - a[i + 1];
+    }
+    if (i < n) s0 += a[i] - a[i];
+    return s0 + s1 == 0.0;
+}
+
+/* max without libm's fmax (a call: gcc does not inline it); every use has ordered operands or treats
+ * NaN as "fail" through the comparison that follows */
+#define GP3P_MAX(x, y) ((x) > (y) ? (x) : (y))
+
+/* Step 0: validation and frames. (Inline 3-vector kernels and reciprocals: this runs on every call.) */
 int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const double moms[9], cpose__gp3p_frame *f)
 {
     double e1[3], e2[3], e3[3], nv[3];
-    for (int k = 0; k < 3; ++k) {
-        f->c[k] = (pw[k] + pw[3 + k] + pw[6 + k]) / 3.0;
-        e1[k] = pw[3 + k] - pw[k];
-        e2[k] = pw[6 + k] - pw[k];
-        e3[k] = pw[6 + k] - pw[3 + k];
-    }
+    for (int k = 0; k < 3; ++k) f->c[k] = (pw[k] + pw[3 + k] + pw[6 + k]) / 3.0;
     double s2 = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 3; ++k) {
@@ -95,27 +114,34 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
         }
     f->s = sqrt(s2 / 3.0);
     if (!(f->s > 0.0) || !isfinite(f->s)) return CPOSE_ERR_DEGENERATE; /* coincident points */
+    const double rs = 1.0 / f->s;
     /* work on edges scaled by 1/s against overflow/underflow */
-    for (int k = 0; k < 3; ++k) { e1[k] /= f->s; e2[k] /= f->s; e3[k] /= f->s; }
-    cpose_vec3_cross(e1, e2, nv);
-    double nn = sqrt(cpose_vec3_dot(nv, nv));
-    double emax = fmax(cpose_vec3_dot(e1, e1), fmax(cpose_vec3_dot(e2, e2), cpose_vec3_dot(e3, e3)));
+    for (int k = 0; k < 3; ++k) {
+        e1[k] = (pw[3 + k] - pw[k]) * rs;
+        e2[k] = (pw[6 + k] - pw[k]) * rs;
+        e3[k] = (pw[6 + k] - pw[3 + k]) * rs;
+    }
+    cpose__vec3_cross(e1, e2, nv);
+    double nn = sqrt(cpose__vec3_dot(nv, nv));
+    double emax = GP3P_MAX(cpose__vec3_dot(e1, e1), GP3P_MAX(cpose__vec3_dot(e2, e2), cpose__vec3_dot(e3, e3)));
     if (!(nn > GP3P_COLLINEAR * emax)) return CPOSE_ERR_DEGENERATE; /* collinear or coincident */
-    for (int k = 0; k < 3; ++k) f->n[k] = nv[k] / nn;
+    const double rn = 1.0 / nn;
+    for (int k = 0; k < 3; ++k) f->n[k] = nv[k] * rn;
     for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k) f->p[3 * i + k] = (pw[3 * i + k] - f->c[k]) / f->s + f->n[k];
+        for (int k = 0; k < 3; ++k) f->p[3 * i + k] = (pw[3 * i + k] - f->c[k]) * rs + f->n[k];
 
     /* lines: unit directions, moments scaled alike; Plücker condition d.m = 0 to rounding */
     int central = 1;
     for (int i = 0; i < 3; ++i) {
         const double *d = dirs + 3 * i, *m = moms + 3 * i;
-        double dn = sqrt(cpose_vec3_dot(d, d));
+        double dn = sqrt(cpose__vec3_dot(d, d));
         if (!(dn > 0.0) || !isfinite(dn)) return CPOSE_ERR_DEGENERATE;
-        double du[3] = { d[0] / dn, d[1] / dn, d[2] / dn };
-        double mu[3] = { m[0] / dn, m[1] / dn, m[2] / dn };
-        double mn = sqrt(cpose_vec3_dot(mu, mu));
-        double dm = cpose_vec3_dot(du, mu);
-        if (!(fabs(dm) <= GP3P_PLUCKER * fmax(mn, f->s))) return CPOSE_ERR_DEGENERATE;
+        const double rd = 1.0 / dn;
+        double du[3] = { d[0] * rd, d[1] * rd, d[2] * rd };
+        double mu[3] = { m[0] * rd, m[1] * rd, m[2] * rd };
+        double mn = sqrt(cpose__vec3_dot(mu, mu));
+        double dm = cpose__vec3_dot(du, mu);
+        if (!(fabs(dm) <= GP3P_PLUCKER * GP3P_MAX(mn, f->s))) return CPOSE_ERR_DEGENERATE;
         for (int k = 0; k < 3; ++k) {
             f->d[3 * i + k] = du[k];
             f->m[3 * i + k] = mu[k] - dm * du[k]; /* project onto d-perp: exact Plücker line */
@@ -125,38 +151,48 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
     /* all three directions parallel: translation along them is free */
     {
         double c12[3], c13[3], c23[3];
-        cpose_vec3_cross(f->d, f->d + 3, c12);
-        cpose_vec3_cross(f->d, f->d + 6, c13);
-        cpose_vec3_cross(f->d + 3, f->d + 6, c23);
-        double mx = fmax(cpose_vec3_dot(c12, c12), fmax(cpose_vec3_dot(c13, c13), cpose_vec3_dot(c23, c23)));
+        cpose__vec3_cross(f->d, f->d + 3, c12);
+        cpose__vec3_cross(f->d, f->d + 6, c13);
+        cpose__vec3_cross(f->d + 3, f->d + 6, c23);
+        double mx = GP3P_MAX(cpose__vec3_dot(c12, c12), GP3P_MAX(cpose__vec3_dot(c13, c13), cpose__vec3_dot(c23, c23)));
         if (!(mx > 1e-20)) return CPOSE_ERR_DEGENERATE;
     }
     /* camera origin: least-squares nearest point of the lines, sum (I - d d^T)(o - x0_i) = 0 with
      * x0_i = d_i × m_i the foot of the line; central data keep o = 0 (and m = 0) exactly. */
     f->o[0] = f->o[1] = f->o[2] = 0.0;
     if (!central) {
-        double S[9] = { 3, 0, 0, 0, 3, 0, 0, 0, 3 }, b[3] = { 0, 0, 0 }, Si[9];
+        double S[9] = { 3, 0, 0, 0, 3, 0, 0, 0, 3 }, b[3] = { 0, 0, 0 };
         for (int i = 0; i < 3; ++i) {
             const double *d = f->d + 3 * i;
             double x0[3];
-            cpose_vec3_cross(d, f->m + 3 * i, x0);
+            cpose__vec3_cross(d, f->m + 3 * i, x0);
             for (int r = 0; r < 3; ++r) {
                 b[r] += x0[r];
                 for (int q = 0; q < 3; ++q) S[3 * r + q] -= d[r] * d[q];
             }
         }
-        if (cpose_mat3_inv(S, Si) == CPOSE_OK) {
-            cpose_mat3_vec(Si, b, f->o);
+        /* S o = b by Cramer's rule on the symmetric S (entries <= 3); a nearly singular S (directions
+         * nearly parallel: |det| <= 8 eps max|S|^3, the threshold of cpose_mat3_inv) falls back to the
+         * centroid of the feet */
+        double c0[3], c1[3], c2[3];
+        cpose__vec3_cross(S + 3, S + 6, c0);
+        cpose__vec3_cross(S + 6, S, c1);
+        cpose__vec3_cross(S, S + 3, c2);
+        const double det = cpose__vec3_dot(S, c0);
+        double sm = 0.0;
+        for (int e = 0; e < 9; ++e) sm = GP3P_MAX(sm, fabs(S[e]));
+        if (fabs(det) > 8.0 * DBL_EPSILON * sm * sm * sm) {
+            const double rdet = 1.0 / det; /* S^-1 = [c0 c1 c2] / det (S symmetric) */
+            for (int r = 0; r < 3; ++r) f->o[r] = (c0[r] * b[0] + c1[r] * b[1] + c2[r] * b[2]) * rdet;
         } else {
             for (int r = 0; r < 3; ++r) f->o[r] = b[r] / 3.0;
         }
-    }
-    if (!central)
         for (int i = 0; i < 3; ++i) {
             double od[3];
-            cpose_vec3_cross(f->o, f->d + 3 * i, od);
-            for (int k = 0; k < 3; ++k) f->m[3 * i + k] = (f->m[3 * i + k] - od[k]) / f->s;
+            cpose__vec3_cross(f->o, f->d + 3 * i, od);
+            for (int k = 0; k < 3; ++k) f->m[3 * i + k] = (f->m[3 * i + k] - od[k]) * rs;
         }
+    }
     return CPOSE_OK;
 }
 
@@ -290,6 +326,110 @@ void cpose__gp3p_quadric_coeffs(const cpose__gp3p_frame *f, double F[4][9], doub
     }
 }
 
+/* Quadric of the pair (a, b), q = p_a - p_b (see cpose__gp3p_depth_space); inline with constant a < b so
+ * the zeros of V (upper triangular) fold away. */
+static inline void depth_quadric(const double *p, const double *d, const double *x, const double (*V)[3],
+                                 const double *c4, int a, int b, double kj[10])
+{
+    const double *da = d + 3 * a, *db = d + 3 * b;
+    double q[3], u[4][3];
+    for (int r = 0; r < 3; ++r) {
+        q[r] = p[3 * a + r] - p[3 * b + r];
+        for (int l = 0; l < 3; ++l) u[l][r] = (a <= l ? V[a][l] * da[r] : 0.0) - (b <= l ? V[b][l] * db[r] : 0.0);
+        u[3][r] = c4[a] * da[r] - c4[b] * db[r] + (x[3 * a + r] - x[3 * b + r]);
+    }
+    const double qq = cpose__vec3_dot(q, q);
+    kj[0] = cpose__vec3_dot(u[0], u[0]) / qq;
+    kj[1] = cpose__vec3_dot(u[1], u[1]) / qq;
+    kj[2] = cpose__vec3_dot(u[2], u[2]) / qq;
+    kj[3] = 2.0 * cpose__vec3_dot(u[0], u[1]) / qq;
+    kj[4] = 2.0 * cpose__vec3_dot(u[0], u[2]) / qq;
+    kj[5] = 2.0 * cpose__vec3_dot(u[1], u[2]) / qq;
+    kj[6] = 2.0 * cpose__vec3_dot(u[0], u[3]) / qq;
+    kj[7] = 2.0 * cpose__vec3_dot(u[1], u[3]) / qq;
+    kj[8] = 2.0 * cpose__vec3_dot(u[2], u[3]) / qq;
+    kj[9] = cpose__vec3_dot(u[3], u[3]) / qq - 1.0;
+}
+
+/* Steps 1-2 of the fast route in the coordinates the closed form provides (Sec. V-A3): H p_i = x_i +
+ * tau_i d_i (x_i = d_i × m_i the foot of line i, tau_i the depth along it), i.e. H = X P^-1 + sum_i
+ * tau_i d_i g_i^T with g_i the rows of P^-1 (g_i . p_k = delta_ik). The generators G_i = d_i g_i^T
+ * (10th entry 0) and G_4 = X P^-1 (10th entry 1) have the Frobenius Gram matrix
+ *   <G_i, G_j> = (d_i.d_j)(g_i.g_j),  <G_i, G_4> = sum_k (d_i.x_k)(g_k.g_i),
+ *   <G_4, G_4> = sum_kl (x_k.x_l)(g_k.g_l) + 1,
+ * so Gram-Schmidt of cpose__gp3p_nullspace_fast (F = G L^-T, Gamma = L L^T by Cholesky) needs no
+ * 10-vectors: it is the same isometric (a, b, c) (positive diagonal, same order), with
+ *   tau = V (a, b, c)^T + c4,   V = L3^-T (upper triangular),  c4 = -L3^-T (L30, L31, L32)^T,
+ * and F_l q for q = p_a - p_b is V_al d_a - V_bl d_b (l < 3), c4_a d_a - c4_b d_b + x_a - x_b (l = 3).
+ * Gamma = Gamma_d o Gamma_g + ... is conditioned like P (Schur: lambda_min >= lambda_min(P^-T P^-1)
+ * since diag Gamma_d = 1), and a Cholesky error only perturbs the isometry, never the solution set:
+ * the depths tau are exact functions of (a, b, c). */
+int cpose__gp3p_depth_space(const cpose__gp3p_frame *f, cpose__gp3p_depths *D, double k[3][10])
+{
+    const double *p = f->p, *d = f->d;
+    /* rows of P^-1 (P = [p1 p2 p3]): g_i = p_j × p_k / det, (i, j, k) cyclic */
+    double g[3][3];
+    cpose__vec3_cross(p + 3, p + 6, g[0]);
+    cpose__vec3_cross(p + 6, p, g[1]);
+    cpose__vec3_cross(p, p + 3, g[2]);
+    const double det = cpose__vec3_dot(p, g[0]);
+    /* |p_i| <= |p_i - n| + 1 <= sqrt(3) + 1 in the normalised frame (RMS spread 1), so this is
+     * cpose_mat3_inv's test |det| <= 8 eps max|p|^3 with the bound for max|p| */
+    if (!(fabs(det) > 8.0 * DBL_EPSILON * 20.5)) return CPOSE_ERR_DEGENERATE; /* plane through o */
+    const double rdet = 1.0 / det;
+    for (int i = 0; i < 3; ++i)
+        for (int r = 0; r < 3; ++r) g[i][r] *= rdet;
+    double *x = D->x;
+    for (int i = 0; i < 3; ++i) cpose__vec3_cross(d + 3 * i, f->m + 3 * i, x + 3 * i); /* d × m: on the line */
+    double gg[3][3], dd[3][3], dx[3][3], xx[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = i; j < 3; ++j) {
+            gg[i][j] = gg[j][i] = cpose__vec3_dot(g[i], g[j]);
+            dd[i][j] = dd[j][i] = cpose__vec3_dot(d + 3 * i, d + 3 * j);
+            xx[i][j] = xx[j][i] = cpose__vec3_dot(x + 3 * i, x + 3 * j);
+        }
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) dx[i][j] = cpose__vec3_dot(d + 3 * i, x + 3 * j);
+    double G[4][4];
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j <= i; ++j) G[i][j] = dd[i][j] * gg[i][j];
+        G[3][i] = dx[i][0] * gg[0][i] + dx[i][1] * gg[1][i] + dx[i][2] * gg[2][i];
+    }
+    double g33 = 1.0;
+    for (int a = 0; a < 3; ++a)
+        g33 += xx[a][a] * gg[a][a] + 2.0 * (a < 2 ? xx[a][a + 1] * gg[a][a + 1] : xx[0][2] * gg[0][2]);
+    G[3][3] = g33;
+    /* Cholesky Gamma = L L^T (lower) */
+    double L[4][4];
+    for (int j = 0; j < 4; ++j) {
+        double s = G[j][j];
+        for (int q = 0; q < j; ++q) s -= L[j][q] * L[j][q];
+        if (!(s > 0.0) || !isfinite(s)) return CPOSE_ERR_DEGENERATE;
+        const double l = sqrt(s), rl = 1.0 / l;
+        L[j][j] = l;
+        for (int i = j + 1; i < 4; ++i) {
+            double t = G[i][j];
+            for (int q = 0; q < j; ++q) t -= L[i][q] * L[j][q];
+            L[i][j] = t * rl;
+        }
+    }
+    /* the 10th entry of the unit 4th basis vector is 1 / L33 (cpose__gp3p_homography_space's |w|) */
+    if (!(L[3][3] < 1e12)) return CPOSE_ERR_DEGENERATE; /* xi10 = 1 unreachable */
+    /* V = L3^-T (upper triangular), c4 = -V (L30, L31, L32) */
+    double (*V)[3] = D->V;
+    V[0][0] = 1.0 / L[0][0], V[1][1] = 1.0 / L[1][1], V[2][2] = 1.0 / L[2][2];
+    V[1][0] = V[2][0] = V[2][1] = 0.0;
+    V[0][1] = -L[1][0] * V[1][1] * V[0][0];
+    V[1][2] = -L[2][1] * V[2][2] * V[1][1];
+    V[0][2] = -(L[1][0] * V[1][2] + L[2][0] * V[2][2]) * V[0][0];
+    for (int i = 0; i < 3; ++i) D->c4[i] = -(V[i][0] * L[3][0] + V[i][1] * L[3][1] + V[i][2] * L[3][2]);
+    /* eq. 29-30 with the transposes restored: Gram matrix of u_l = F_l q, divided by |q|^2 */
+    depth_quadric(p, d, x, (const double(*)[3])V, D->c4, 0, 1, k[0]);
+    depth_quadric(p, d, x, (const double(*)[3])V, D->c4, 0, 2, k[1]);
+    depth_quadric(p, d, x, (const double(*)[3])V, D->c4, 1, 2, k[2]);
+    return CPOSE_OK;
+}
+
 /* Incidence distance of the three points to their lines, relative to s + |p_c - o| (normalised
  * units: 1 + |p_c'|); returns the worst. */
 static double incidence_residual(const cpose__gp3p_frame *f, const double R[9], const double t[3], double *depth)
@@ -297,12 +437,12 @@ static double incidence_residual(const cpose__gp3p_frame *f, const double R[9], 
     double worst = 0.0, dmax = 0.0;
     for (int i = 0; i < 3; ++i) {
         double pc[3], r[3];
-        cpose_mat3_vec(R, f->p + 3 * i, pc);
+        cpose__mat3_vec(R, f->p + 3 * i, pc);
         for (int k = 0; k < 3; ++k) pc[k] += t[k];
-        cpose_vec3_cross(f->d + 3 * i, pc, r);
+        cpose__vec3_cross(f->d + 3 * i, pc, r);
         for (int k = 0; k < 3; ++k) r[k] += f->m[3 * i + k];
-        double dp = sqrt(cpose_vec3_dot(pc, pc));
-        double e = sqrt(cpose_vec3_dot(r, r)) / (1.0 + dp);
+        double dp = sqrt(cpose__vec3_dot(pc, pc));
+        double e = sqrt(cpose__vec3_dot(r, r)) / (1.0 + dp);
         if (!(e <= worst)) worst = e;
         if (dp > dmax) dmax = dp;
     }
@@ -443,6 +583,190 @@ int cpose__gp3p_pose_ma(const double H[9], const double n[3], cpose_pose *P)
     return 1;
 }
 
+/* Far points (depth >> spread): H = R + t' n^T with |t'| ~ depth / s, so the solutions (a, b, c) are
+ * ~ depth while the members of each group (those sharing a sign of t', the two groups mirror each
+ * other as H and -H do in the central case) differ by O(1): tight clusters far from the origin,
+ * whose roots are ill-conditioned in every hidden variable (relative gaps ~ s / depth; rig of size
+ * 50, points at 5e4: four roots within 1e-3 relative). For each cluster among the solutions found
+ * (beyond 16 from the origin, members within a quarter of its size), the system is solved again
+ * with the origin of (a, b, c) moved to the cluster's mean z0 (the same isometric F1..F3, the
+ * particular solution tau = V z0 + c4 instead of the minimum-norm one: the quadrics of
+ * depth_quadric with c4 + V z0), where the cluster is O(1) wide; the union is kept, repeats
+ * (1e-7 relative) merged, the recentred copy preferred. Never on the paper's protocol. */
+static int recentre_far(const cpose__gp3p_frame *f, const cpose__gp3p_depths *D, double sol[][3], int ns)
+{
+    const int n0 = ns;
+    int done[GP3P_MAX_SOL] = { 0 };
+    for (int r0 = 0; r0 < n0; ++r0) {
+        if (done[r0]) continue;
+        const double zr = sqrt(cpose__vec3_dot(sol[r0], sol[r0]));
+        if (!(zr > 16.0)) continue;
+        double z0[3] = { 0.0, 0.0, 0.0 };
+        int m = 0;
+        for (int r = 0; r < n0; ++r) {
+            double dz[3] = { sol[r][0] - sol[r0][0], sol[r][1] - sol[r0][1], sol[r][2] - sol[r0][2] };
+            if (!(cpose__vec3_dot(dz, dz) <= 0.0625 * zr * zr)) continue;
+            done[r] = 1, ++m;
+            for (int c = 0; c < 3; ++c) z0[c] += sol[r][c];
+        }
+        for (int c = 0; c < 3; ++c) z0[c] /= m;
+        double c4[3], k[3][10], s2[GP3P_MAX_SOL][3];
+        for (int i = 0; i < 3; ++i)
+            c4[i] = D->c4[i] + D->V[i][0] * z0[0] + D->V[i][1] * z0[1] + D->V[i][2] * z0[2];
+        depth_quadric(f->p, f->d, D->x, (const double(*)[3])D->V, c4, 0, 1, k[0]);
+        depth_quadric(f->p, f->d, D->x, (const double(*)[3])D->V, c4, 0, 2, k[1]);
+        depth_quadric(f->p, f->d, D->x, (const double(*)[3])D->V, c4, 1, 2, k[2]);
+        const int n2 = cpose__quadrics_octic((const double(*)[10])k, s2, GP3P_MAX_SOL);
+        for (int r = 0; r < n2; ++r) {
+            double z[3] = { s2[r][0] + z0[0], s2[r][1] + z0[1], s2[r][2] + z0[2] };
+            const double tol = 1e-7 * GP3P_MAX(1.0, sqrt(cpose__vec3_dot(z, z)));
+            int dup = -1;
+            for (int q = 0; q < ns && dup < 0; ++q)
+                if (fabs(sol[q][0] - z[0]) <= tol && fabs(sol[q][1] - z[1]) <= tol && fabs(sol[q][2] - z[2]) <= tol)
+                    dup = q;
+            if (dup >= 0) {
+                for (int c = 0; c < 3; ++c) sol[dup][c] = z[c]; /* the better-conditioned copy */
+            } else if (ns < GP3P_MAX_SOL) {
+                for (int c = 0; c < 3; ++c) sol[ns][c] = z[c];
+                ++ns;
+            }
+        }
+    }
+    return ns;
+}
+
+/* The default route (octic + direct pose), on the depths of cpose__gp3p_depth_space: per root the three
+ * camera points C_i = x_i + tau_i d_i = H p_i (normalised frames), and the pose on the known plane as
+ * cpose_homography_decompose_known_plane computes it from H (R e = H e / lambda for the in-plane
+ * directions e, by the closed-form 2x2 polar factor), with H e1, H e2 read off the camera points
+ * instead of forming H: e1 = (p2 - p1) / |p2 - p1|, e2 = n × e1, p3 - p1 = kap e1 + hgt e2, so
+ * H e1 = (C2 - C1) / |p2 - p1| and H e2 = (C3 - C1 - kap H e1) / hgt; H n = mean C_i (the points'
+ * centroid is n), t' = H n / lambda - R n. R = [r1 r2 r1×r2] [e1 e2 n]^T is a rotation by
+ * construction (two orthonormal frames; r1, r2 re-orthonormalised when off by 1e-14). Then, as in
+ * gp3p_solve: the incidence check (and the pose polish where needed), the caller's frames,
+ * FRONT_ONLY, duplicates. */
+static int gp3p_fast(const double pw[9], const double dirs[9], const double moms[9], const double *origins,
+                     int front_only, int polish, cpose_pose poses[8])
+{
+    cpose__gp3p_frame f;
+    int st = cpose__gp3p_frame_setup(pw, dirs, moms, &f);
+    if (st != CPOSE_OK) return st;
+    cpose__gp3p_depths D;
+    double k[3][10];
+    st = cpose__gp3p_depth_space(&f, &D, k);
+    if (st != CPOSE_OK) return st;
+    double sol[GP3P_MAX_SOL][3];
+    int ns = cpose__quadrics_octic((const double(*)[10])k, sol, GP3P_MAX_SOL);
+    if (ns == CPOSE_ERR_SINGULAR) return CPOSE_ERR_DEGENERATE;
+    if (ns < 0) return ns;
+    if (ns > 0) ns = recentre_far(&f, &D, sol, ns);
+
+    /* In-plane frame: e1 along q1 = p2 - p1 made exactly orthogonal to n (the computed n and the
+     * edges agree only to rounding relative to the triangle's shape: nearly collinear points would
+     * leave [e1 e2 n] off orthonormal, and R with it), e2 = n × e1. Then q1 = al e1 + be n and
+     * q2 = p3 - p1 = kap e1 + hgt e2 + ga n, so H e1 = (H q1 - be H n) / al, H e2 = (H q2 - kap H e1
+     * - ga H n) / hgt, with H q1 = C2 - C1, H q2 = C3 - C1 (be, ga are rounding-level). */
+    const double *p = f.p, *n = f.n, *x = D.x;
+    double e1[3], e2[3], q1[3], q2[3];
+    for (int c = 0; c < 3; ++c) {
+        q1[c] = p[3 + c] - p[c];
+        q2[c] = p[6 + c] - p[c];
+    }
+    const double be = cpose__vec3_dot(n, q1), ga = cpose__vec3_dot(n, q2);
+    for (int c = 0; c < 3; ++c) e1[c] = q1[c] - be * n[c];
+    const double al = sqrt(cpose__vec3_dot(e1, e1));
+    if (!(al > 0.0)) return CPOSE_ERR_DEGENERATE; /* excluded by the collinearity test */
+    const double rl1 = 1.0 / al;
+    for (int c = 0; c < 3; ++c) e1[c] *= rl1;
+    cpose__vec3_cross(n, e1, e2);
+    const double kap = cpose__vec3_dot(e1, q2), hgt = cpose__vec3_dot(e2, q2);
+    if (!(hgt > 0.0)) return CPOSE_ERR_DEGENERATE; /* excluded by the collinearity test */
+    const double rhgt = 1.0 / hgt;
+    int count = 0;
+    for (int r = 0; r < ns; ++r) {
+        const double *z = sol[r]; /* polished to rounding level by cpose__quadrics_octic */
+        const double tau[3] = { D.V[0][0] * z[0] + D.V[0][1] * z[1] + D.V[0][2] * z[2] + D.c4[0],
+                                D.V[1][1] * z[1] + D.V[1][2] * z[2] + D.c4[1], D.V[2][2] * z[2] + D.c4[2] };
+        double C[3][3], a[3], b[3], cb[3];
+        for (int i = 0; i < 3; ++i)
+            for (int c = 0; c < 3; ++c) C[i][c] = x[3 * i + c] + tau[i] * f.d[3 * i + c];
+        for (int c = 0; c < 3; ++c) {
+            cb[c] = (C[0][c] + C[1][c] + C[2][c]) * (1.0 / 3.0);            /* H n */
+            a[c] = (C[1][c] - C[0][c] - be * cb[c]) * rl1;                  /* H e1 = lambda R e1 */
+            b[c] = (C[2][c] - C[0][c] - kap * a[c] - ga * cb[c]) * rhgt;   /* H e2 = lambda R e2 */
+        }
+        /* polar factor of M = [a b]: Q = M (M^T M)^(-1/2), sqrt(S) = (S + sqrt(det S) I) / tau2 */
+        double cr[3];
+        cpose__vec3_cross(a, b, cr);
+        const double aa = cpose__vec3_dot(a, a), bb = cpose__vec3_dot(b, b), ab = cpose__vec3_dot(a, b);
+        const double sd = sqrt(cpose__vec3_dot(cr, cr));
+        if (!(sd > 1e-14 * (aa + bb))) continue; /* H does not map the plane onto a plane */
+        const double tau2 = sqrt(aa + bb + 2.0 * sd), rt = 1.0 / tau2;
+        const double pp = (aa + sd) * rt, qq = ab * rt, rr = (bb + sd) * rt;
+        const double lambda = 0.5 * tau2, rlam = 1.0 / lambda; /* tr(sqrt S) / 2 */
+        if (!(cpose__vec3_dot(cb, cb) <= 1e16 * lambda * lambda)) continue; /* |H n| / lambda > 1e8 */
+        double r1[3], r2[3], r3[3];
+        const double rsd = 1.0 / sd;
+        for (int c = 0; c < 3; ++c) {
+            r1[c] = (rr * a[c] - qq * b[c]) * rsd;
+            r2[c] = (pp * b[c] - qq * a[c]) * rsd;
+        }
+        double n1 = cpose__vec3_dot(r1, r1), n2 = cpose__vec3_dot(r2, r2), c12 = cpose__vec3_dot(r1, r2);
+        if (fabs(c12) > 1e-14 || fabs(n1 - 1.0) > 1e-14 || fabs(n2 - 1.0) > 1e-14) {
+            const double l1 = 1.0 / sqrt(n1);
+            for (int c = 0; c < 3; ++c) r1[c] *= l1;
+            c12 = cpose__vec3_dot(r1, r2);
+            for (int c = 0; c < 3; ++c) r2[c] -= c12 * r1[c];
+            const double l2 = 1.0 / sqrt(cpose__vec3_dot(r2, r2));
+            for (int c = 0; c < 3; ++c) r2[c] *= l2;
+            n1 = cpose__vec3_dot(r1, r1), n2 = cpose__vec3_dot(r2, r2), c12 = cpose__vec3_dot(r1, r2);
+            if (!(fabs(c12) <= GP3P_ROT_TOL && fabs(n1 - 1.0) <= GP3P_ROT_TOL && fabs(n2 - 1.0) <= GP3P_ROT_TOL))
+                continue;
+        }
+        cpose__vec3_cross(r1, r2, r3);
+        double R[9], t[3];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) R[3 * i + j] = r1[i] * e1[j] + r2[i] * e2[j] + r3[i] * n[j];
+        for (int c = 0; c < 3; ++c) t[c] = cb[c] * rlam - r3[c];
+        double depth;
+        double res = incidence_residual(&f, R, t, &depth);
+        if (polish == 2 || (polish == 1 && (!(res <= GP3P_REFINE_ABOVE) || depth > GP3P_FAR)))
+            res = refine_pose(&f, R, t, res);
+        if (!(res <= GP3P_INC_TOL)) continue;
+        /* back to the caller's frames: (p_c - o) / s = R ((p - c) / s + n) + t' */
+        cpose_pose out;
+        double Rc[3], Rn[3];
+        cpose__mat3_vec(R, f.c, Rc);
+        cpose__mat3_vec(R, n, Rn);
+        for (int e = 0; e < 9; ++e) out.R[e] = R[e];
+        for (int c = 0; c < 3; ++c) out.t[c] = f.o[c] - Rc[c] + f.s * (t[c] + Rn[c]);
+        if (!gp3p_finite(out.t, 3)) continue;
+        if (front_only) {
+            int ok = 1;
+            for (int i = 0; i < 3 && ok; ++i) {
+                double pc[3];
+                cpose__mat3_vec(out.R, pw + 3 * i, pc);
+                for (int c = 0; c < 3; ++c) pc[c] += out.t[c] - origins[3 * i + c];
+                if (!(cpose__vec3_dot(dirs + 3 * i, pc) > 0.0)) ok = 0;
+            }
+            if (!ok) continue;
+        }
+        /* two roots giving the same pose (a near-double root split by rounding): keep one */
+        int dup = 0;
+        const double tn = sqrt(cpose__vec3_dot(out.t, out.t));
+        for (int q = 0; q < count && !dup; ++q) {
+            if (!(fabs(poses[q].R[0] - out.R[0]) <= 1e-9)) continue; /* the usual case, decided at once */
+            double dr = 0.0, dt = 0.0;
+            for (int e = 0; e < 9; ++e) dr = GP3P_MAX(dr, fabs(poses[q].R[e] - out.R[e]));
+            for (int e = 0; e < 3; ++e) dt = GP3P_MAX(dt, fabs(poses[q].t[e] - out.t[e]));
+            if (dr <= 1e-9 && dt <= 1e-9 * (f.s + tn)) dup = 1;
+        }
+        if (dup) continue;
+        poses[count++] = out;
+    }
+    return count;
+}
+
 typedef int (*gp3p_root_finder)(const double k[3][10], double sol[][3], int max_sol);
 
 /* The whole solver; origins (may be NULL) only for the FRONT_ONLY test in the caller's frame. */
@@ -510,8 +834,8 @@ static int gp3p_solve(const double pw[9], const double dirs[9], const double mom
         double tn = sqrt(cpose_vec3_dot(out.t, out.t));
         for (int q = 0; q < count && !dup; ++q) {
             double dr = 0.0, dt = 0.0;
-            for (int e = 0; e < 9; ++e) dr = fmax(dr, fabs(poses[q].R[e] - out.R[e]));
-            for (int e = 0; e < 3; ++e) dt = fmax(dt, fabs(poses[q].t[e] - out.t[e]));
+            for (int e = 0; e < 9; ++e) dr = GP3P_MAX(dr, fabs(poses[q].R[e] - out.R[e]));
+            for (int e = 0; e < 3; ++e) dt = GP3P_MAX(dt, fabs(poses[q].t[e] - out.t[e]));
             if (dr <= 1e-9 && dt <= 1e-9 * (f.s + tn)) dup = 1;
         }
         if (dup) continue;
@@ -523,9 +847,12 @@ static int gp3p_solve(const double pw[9], const double dirs[9], const double mom
 static int check_args(const double *a, const double *b, const double *c, const void *out)
 {
     if (!a || !b || !c || !out) return CPOSE_ERR_INVALID_ARG;
-    if (!cpose__all_finite(a, 9) || !cpose__all_finite(b, 9) || !cpose__all_finite(c, 9)) return CPOSE_ERR_NONFINITE;
+    if (!gp3p_finite(a, 9) || !gp3p_finite(b, 9) || !gp3p_finite(c, 9)) return CPOSE_ERR_NONFINITE;
     return CPOSE_OK;
 }
+
+static int gp3p_dispatch(const double points_world[9], const double line_dirs[9], const double line_moments[9],
+                         const double *origins, unsigned opts, cpose_pose poses[8]);
 
 int cpose__gp3p_ex(const double points_world[9], const double line_dirs[9], const double line_moments[9],
                    const double *origins, unsigned opts, cpose_pose poses[8])
@@ -541,7 +868,14 @@ int cpose__gp3p_ex(const double points_world[9], const double line_dirs[9], cons
     if ((opts & CPOSE_FRONT_ONLY) && !origins) return CPOSE_ERR_INVALID_ARG;
     int st = check_args(points_world, line_dirs, line_moments, poses);
     if (st != CPOSE_OK) return st;
-    if (origins && !cpose__all_finite(origins, 9)) return CPOSE_ERR_NONFINITE;
+    if (origins && !gp3p_finite(origins, 9)) return CPOSE_ERR_NONFINITE;
+    return gp3p_dispatch(points_world, line_dirs, line_moments, origins, opts, poses);
+}
+
+/* cpose__gp3p_ex after the argument checks (opts valid, inputs finite) */
+static int gp3p_dispatch(const double points_world[9], const double line_dirs[9], const double line_moments[9],
+                         const double *origins, unsigned opts, cpose_pose poses[8])
+{
     /* Default (no method flag): the octic root finder and the direct known-plane pose, the faster route
      * at the same accuracy (issue 9, tools/bench/results/gp3p.md). CPOSE_GP3P_PEP14 (or the literal
      * 14x14 variant): the paper's four steps, the eigenproblem and Ma et al.'s decomposition. */
@@ -552,8 +886,11 @@ int cpose__gp3p_ex(const double points_world[9], const double line_dirs[9], cons
     int pose_ma = (opts & CPOSE__GP3P_POSE_MA) ? 1 : (opts & CPOSE__GP3P_POSE_DIRECT) ? 0 : pep14;
     /* polish: 0 none, 1 when the incidence residual is above 1e-13, 2 always (PEP14 default) */
     int polish = (opts & CPOSE__GP3P_NO_POLISH) ? 0 : (opts & CPOSE__GP3P_ALWAYS_POLISH) ? 2 : pep14 ? 2 : 1;
-    return gp3p_solve(points_world, line_dirs, line_moments, origins, (opts & CPOSE_FRONT_ONLY) != 0,
-                      (opts & CPOSE__GP3P_SVD_NULLSPACE) != 0, finder, pose_ma, polish, poses);
+    const int front_only = (opts & CPOSE_FRONT_ONLY) != 0, use_svd = (opts & CPOSE__GP3P_SVD_NULLSPACE) != 0;
+    if (!pep14 && !pose_ma && !use_svd) /* the default route */
+        return gp3p_fast(points_world, line_dirs, line_moments, origins, front_only, polish, poses);
+    return gp3p_solve(points_world, line_dirs, line_moments, origins, front_only, use_svd, finder, pose_ma, polish,
+                      poses);
 }
 
 int cpose_gp3p(const double points_world[9], const double line_dirs[9], const double line_moments[9],
@@ -572,9 +909,11 @@ int cpose_gp3p_rays(const double points_world[9], const double ray_origins[9], c
     int st = check_args(points_world, ray_origins, ray_dirs, poses);
     if (st != CPOSE_OK) return st;
     double m[9];
-    for (int i = 0; i < 3; ++i) cpose_vec3_cross(ray_origins + 3 * i, ray_dirs + 3 * i, m + 3 * i); /* m = o × d */
-    if (!cpose__all_finite(m, 9)) return CPOSE_ERR_NONFINITE;
-    return cpose__gp3p_ex(points_world, ray_dirs, m, ray_origins, flags, poses);
+    for (int i = 0; i < 3; ++i) cpose__vec3_cross(ray_origins + 3 * i, ray_dirs + 3 * i, m + 3 * i); /* m = o × d */
+    if (!gp3p_finite(m, 9)) return CPOSE_ERR_NONFINITE;
+    /* the flags are a valid subset of cpose__gp3p_ex's options and every input was checked */
+    if ((flags & CPOSE_GP3P_PEP14) && (flags & CPOSE_GP3P_OCTIC)) return CPOSE_ERR_INVALID_ARG;
+    return gp3p_dispatch(points_world, ray_dirs, m, ray_origins, flags, poses);
 }
 
 int cpose_gp3p_batch(const double *points_world, const double *line_dirs, const double *line_moments,

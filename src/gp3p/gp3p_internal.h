@@ -16,7 +16,8 @@
 /* Paper step 3: polynomial eigenvalue problem C2 a^2 + C1 a + C0, inverted and reduced to 14x14. */
 int cpose__quadrics_pep14(const double k[3][10], double sol[][3], int max_sol);
 
-/* Fast path (issue 9): hidden-variable resultant / octic in one unknown, b and c by a linear solve. */
+/* Fast path (issue 9): hidden-variable resultant / octic in one unknown, b and c by a linear solve;
+ * the solutions are Newton-polished on the quadrics down to rounding level (relative residual 4 eps). */
 int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol);
 
 /* Octic path internals (quadrics_octic.c, quadrics_octic_generated.c). The quadrics in (h, x, y), h the
@@ -78,6 +79,17 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
 int cpose__gp3p_homography_space(const cpose__gp3p_frame *f, int use_svd, double F[4][9]);
 /* Quadric coefficients (eq. 30, transposes restored), quadric j divided by |q_j|^2. */
 void cpose__gp3p_quadric_coeffs(const cpose__gp3p_frame *f, double F[4][9], double k[3][10]);
+/* The fast route's steps 1-2 (gp3p.c): the same isometric (a, b, c) as cpose__gp3p_homography_space
+ * (closed form, Sec. V-A3), kept as depths along the lines, H p_i = x_i + tau_i d_i with
+ * tau = V (a, b, c)^T + c4 (V upper triangular) and x_i = d_i × m_i (frame units), and the quadric
+ * coefficients of cpose__gp3p_quadric_coeffs computed from them without forming F1..F4.
+ * Returns CPOSE_OK or CPOSE_ERR_DEGENERATE (plane through the origin, rank-deficient N). */
+typedef struct {
+    double V[3][3];
+    double c4[3];
+    double x[9];
+} cpose__gp3p_depths;
+int cpose__gp3p_depth_space(const cpose__gp3p_frame *f, cpose__gp3p_depths *D, double k[3][10]);
 /* Option bits beyond the public flags: null space from the SVD of N instead of the closed form;
  * root finding by the literal 14x14 eigenproblem. */
 enum { CPOSE__GP3P_SVD_NULLSPACE = 256u, CPOSE__GP3P_PEP14_FULL = 512u };

@@ -10,28 +10,33 @@
  *     E1..E3, give M(h) (1, x, y)^T = 0 with det M(h) the degree-8 eliminant (derived and proved in
  *     tools/codegen/octic_codegen.py, emitted in quadrics_octic_generated.c).
  *  3. Real roots of det M: Sturm sequences (with gcd termination: a double root counts once)
- *     isolate them by bisection on |h| <= 2, and Newton safeguarded by the bracket converges. Only
- *     when the Sturm counts at +-1.8 and +-infinity show roots beyond is the reversed polynomial
- *     u^8 p(1/u), u = 1/h, searched on |u| <= 0.56, so roots near infinity (and a dropped degree,
- *     p8 = 0 <=> u = 0) are found on a bounded interval with full relative accuracy. Leading
- *     coefficients whose contribution on the search interval is below 1e-9 are dropped from that
- *     search's chain (a division by them would spoil it; those roots belong to the other search).
- *     (A derivative cascade, the roots of p' bracketing those of p, was tried as well: more robust
- *     for clusters but 3x the instructions; clusters are handled by step 5 instead. The three-term
- *     recurrence for evaluating the Sturm chain is cheaper but lost roots on 1e-3 of random
- *     systems, so every member is evaluated by Horner.)
+ *     isolate them by bisection on |h| <= 2 (a split point that is itself a root to rounding is
+ *     moved, its count being ambiguous), and Halley's iteration safeguarded by the bracket converges
+ *     (cubic: 3-5 evaluations of p, p', p''/2 in one Horner pass). Only when the Sturm counts at
+ *     +-2 (from the bisection) and +-infinity show roots beyond, or p(+-2) is zero to rounding, is
+ *     the reversed polynomial u^8 p(1/u), u = 1/h, searched on |u| <= 0.56, so roots near infinity
+ *     (and a dropped degree, p8 = 0 <=> u = 0) are found on a bounded interval with full relative
+ *     accuracy. Leading coefficients whose contribution on the search interval is below 1e-9 are
+ *     dropped from that search's chain (a division by them would spoil it; those roots belong to the
+ *     other search). The generic chain (degrees 8, 7, ..., 0) is built and evaluated with constant
+ *     degrees (unrolled). (A derivative cascade, the roots of p' bracketing those of p, was tried as
+ *     well: more robust for clusters but 3x the instructions; clusters are handled by step 5
+ *     instead. The three-term recurrence for evaluating the Sturm chain is cheaper but lost roots on
+ *     1e-3 of random systems, so every member is evaluated by Horner.)
  *  4. (x, y) from the kernel of M(h) (the best-conditioned cross product of two of its rows); where
  *     M(h) has rank 1 (two solutions sharing h: an exact or numerically merged double root), both
  *     from the pencil orthogonal to its row, intersected with the conics at that h. Then Newton
- *     polish of (a, b, c) on the three original quadrics while the relative residual is above
- *     1e-13 (gp3p.c polishes every root again), accept at relative residual 1e-9, merge repeats.
+ *     polish of (a, b, c) on the three original quadrics down to rounding level (relative residual
+ *     4 eps; the callers need no polish of their own), accept at relative residual 1e-9, merge
+ *     repeats.
  *  5. Clusters. Two solutions with nearly equal h make the octic's roots ill-conditioned (errors
  *     ~ eps / product of the gaps): a root may then be lost or land between two solutions. This is
- *     detected (bisection needing intervals below 1e-3 of the search to separate two roots, Newton
- *     moving h by > 1e-7, two roots polishing to one solution, or a real root without an accepted
- *     solution) and the system is solved again with the next hidden variable, in which the
- *     cluster is separated; the union is returned (repeats, closer than 1e-7 relative, merged).
- *     The second pass runs on ~2.3 % of the gP3P calls and ~3.3 % of random planted systems.
+ *     detected (bisection needing intervals below 1e-3 of the search to separate two roots, a Sturm
+ *     remainder below 1e-8 of its quotient, i.e. p and p' nearly sharing a factor, Newton moving h
+ *     by > 1e-7, two roots polishing to one solution, or a real root without an accepted solution)
+ *     and the system is solved again with the next hidden variable, in which the cluster is
+ *     separated; the union is returned (repeats, closer than 1e-7 relative, merged). The second pass
+ *     runs on ~2 % of the gP3P calls and ~3.3 % of random planted systems.
  * More accepted candidates than max_sol (only on near-degenerate systems: at most 8 isolated
  * solutions exist) keep the max_sol with the smallest residual; CPOSE_ERR_BUFFER_TOO_SMALL is never
  * returned.
@@ -42,6 +47,8 @@
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "gp3p_internal.h"
 
@@ -57,7 +64,14 @@ static int cross_idx(int u, int v)
     return s == 1 ? 3 : (s == 2 ? 4 : 5);
 }
 
-static double horner(const double *c, int n, double x)
+/* always inlined: a call costs more than the arithmetic of these small loops */
+#if defined(__GNUC__)
+#define OCT_INLINE static inline __attribute__((always_inline))
+#else
+#define OCT_INLINE static inline
+#endif
+
+OCT_INLINE double horner(const double *c, int n, double x)
 {
     double v = c[n];
     switch (n) { /* unrolled: the degree is at most 8, and the loop overhead doubled the cost */
@@ -96,33 +110,54 @@ static double normalise_poly(double *c, int *n)
  * rounding level without a further evaluation). */
 static double bracketed_root(const double *c, int n, double lo, double hi, double flo, double fhi)
 {
+    /* start: the regula falsi point pulled a quarter of the way to the midpoint (the secant through
+     * the ends of an isolating interval of the octic overshoots often: Halley from it left the
+     * bracket on 29 % of the roots) */
     double x = lo - flo * (hi - lo) / (fhi - flo);
     if (!(x > lo && x < hi))
         x = 0.5 * (lo + hi);
+    x = 0.75 * x + 0.125 * (lo + hi);
+    const double ax = fabs(x);
     double bnd = fabs(c[n]);
     for (int i = n - 1; i >= 0; --i)
-        bnd = bnd * fabs(x) + fabs(c[i]);
+        bnd = bnd * ax + fabs(c[i]);
     bnd *= 4.0 * DBL_EPSILON;
-    /* derivative coefficients, so both values are unrolled Horner passes */
-    double dc[OCT_DEG];
-    for (int i = 1; i <= n; ++i)
-        dc[i - 1] = i * c[i];
     for (int it = 0; it < 50; ++it) {
-        const double f = horner(c, n, x), df = horner(dc, n - 1, x);
+        /* value, derivative and half the second derivative in one Horner pass (unrolled for the
+         * generic degree 8) */
+        double f = c[n], df = 0.0, hf = 0.0;
+        if (n == 8) {
+            df = f, f = f * x + c[7];
+            hf = df, df = df * x + f, f = f * x + c[6];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[5];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[4];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[3];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[2];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[1];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[0];
+        } else {
+            for (int i = n - 1; i >= 0; --i) {
+                hf = hf * x + df;
+                df = df * x + f;
+                f = f * x + c[i];
+            }
+        }
         if (fabs(f) <= bnd)
             return x;
         if ((f < 0.0) == (flo < 0.0))
             lo = x;
         else
             hi = x;
-        double xn = x - f / df;
-        const int newton = xn > lo && xn < hi;
-        if (!newton)
-            xn = 0.5 * (lo + hi); /* Newton left the bracket (or df = 0): bisect */
+        /* Halley's step (cubic convergence): dx = f / (f' - f f'' / (2 f')) */
+        const double den = df - f * hf / df;
+        double xn = x - f / den;
+        const int inside = xn > lo && xn < hi;
+        if (!inside)
+            xn = 0.5 * (lo + hi); /* the step left the bracket (or f' = 0): bisect */
         const double step = fabs(xn - x);
         x = xn;
-        /* a Newton step below 1e-10 relative leaves an error ~ its square (simple root): done */
-        if ((newton && step <= 1e-10 * fabs(x)) || step < 1e-300)
+        /* a Halley step below 1e-7 relative leaves an error ~ its cube (simple root): done */
+        if ((inside && step <= 1e-7 * fabs(x)) || step < 1e-300)
             break;
     }
     return x;
@@ -135,7 +170,54 @@ typedef struct {
     double c[OCT_DEG + 1][OCT_DEG + 1];
     int deg[OCT_DEG + 1];
     int len;
+    int regular8; /* degree 8 and deg[k] = 8 - k for all nine members (the generic case) */
+    double minrel; /* smallest remainder norm relative to its quotient's size (1: none) */
 } sturm_seq;
+
+/* One remainder step: s_k = -rem(s_{k-2}, s_{k-1}) scaled to max |coef| = 1 (da, db: the degrees of
+ * s_{k-2}, s_{k-1}). Returns 0 when the remainder vanishes to rounding (the gcd is reached: the chain
+ * ends), 1 after appending s_k. Inlined with constant degrees for the generic chain, so its loops
+ * unroll. */
+OCT_INLINE int sturm_step(sturm_seq *s, int k, int da, int db)
+{
+    const double *a = s->c[k - 2], *b = s->c[k - 1];
+    double r[OCT_DEG + 1], mag = 1.0;
+    const double rb = 1.0 / b[db];
+    if (da == db + 1) {
+        /* the generic case, a linear quotient q1 h + q0: r = a - (q1 h + q0) b without a copy */
+        const double q1 = a[da] * rb, q0 = (a[da - 1] - q1 * b[db - 1]) * rb;
+        mag = MAXD(mag, MAXD(fabs(q1), fabs(q0)));
+        r[0] = a[0] - q0 * b[0];
+        for (int i = 1; i < db; ++i)
+            r[i] = (a[i] - q1 * b[i - 1]) - q0 * b[i]; /* the rounding order of the long division */
+    } else {
+        for (int i = 0; i <= da; ++i)
+            r[i] = a[i];
+        for (int i = da; i >= db; --i) {
+            const double q = r[i] * rb;
+            for (int j = 0; j < db; ++j)
+                r[i - db + j] -= q * b[j];
+            mag = MAXD(mag, fabs(q));
+        }
+    }
+    int dr = db - 1;
+    double m = 0.0;
+    for (int i = 0; i <= dr; ++i)
+        m = MAXD(m, fabs(r[i]));
+    if (m <= 64.0 * DBL_EPSILON * mag)
+        return 0; /* s_k divides s_{k-1} to rounding: gcd reached */
+    if (m < s->minrel * mag)
+        s->minrel = m / mag;
+    double *out = s->c[k];
+    const double rm = -1.0 / m;
+    for (int i = 0; i <= dr; ++i)
+        out[i] = r[i] * rm;
+    while (dr > 0 && fabs(out[dr]) <= 64.0 * DBL_EPSILON)
+        --dr; /* leading terms at cancellation level */
+    s->deg[k] = dr;
+    s->len = k + 1;
+    return 1;
+}
 
 static void sturm_build(const double *p, int n, sturm_seq *s)
 {
@@ -147,44 +229,58 @@ static void sturm_build(const double *p, int n, sturm_seq *s)
     s->deg[1] = n - 1;
     normalise_poly(s->c[1], &s->deg[1]);
     s->len = 2;
-    while (s->deg[s->len - 1] > 0 && s->len <= OCT_DEG) {
-        const int k = s->len;
-        const double *a = s->c[k - 2], *b = s->c[k - 1];
-        const int da = s->deg[k - 2], db = s->deg[k - 1];
-        double r[OCT_DEG + 1], mag = 1.0;
-        for (int i = 0; i <= da; ++i)
-            r[i] = a[i];
-        for (int i = da; i >= db; --i) {
-            const double q = r[i] / b[db];
-            for (int j = 0; j <= db; ++j)
-                r[i - db + j] -= q * b[j];
-            mag = MAXD(mag, fabs(q));
-        }
-        int dr = db - 1;
-        double m = 0.0;
-        for (int i = 0; i <= dr; ++i)
-            m = MAXD(m, fabs(r[i]));
-        if (m <= 64.0 * DBL_EPSILON * mag)
-            break; /* s_k divides s_{k-1} to rounding: gcd reached */
-        double *out = s->c[k];
-        for (int i = 0; i <= dr; ++i)
-            out[i] = -r[i] / m;
-        while (dr > 0 && fabs(out[dr]) <= 64.0 * DBL_EPSILON)
-            --dr; /* leading terms at cancellation level */
-        s->deg[k] = dr;
-        s->len++;
+    s->minrel = 1.0;
+    /* the generic chain (degrees 8, 7, ..., 0) with constant degrees; any degree drop or early gcd
+     * continues in the general loop below */
+#define OCT_STEP(k)                                                                                           \
+    if (s->len == (k) && s->deg[(k) - 1] == 9 - (k) && s->deg[(k) - 2] == 10 - (k))                          \
+        sturm_step(s, (k), 10 - (k), 9 - (k));
+    if (n == 8) {
+        OCT_STEP(2) OCT_STEP(3) OCT_STEP(4) OCT_STEP(5) OCT_STEP(6) OCT_STEP(7) OCT_STEP(8)
     }
+#undef OCT_STEP
+    while (s->deg[s->len - 1] > 0 && s->len <= OCT_DEG && s->len >= 2) {
+        const int k = s->len;
+        if (!sturm_step(s, k, s->deg[k - 2], s->deg[k - 1]))
+            break;
+    }
+    s->regular8 = n == 8 && s->len == 9;
+    for (int k = 0; k < s->len && s->regular8; ++k)
+        s->regular8 = s->deg[k] == 8 - k;
 }
 
 /* Sign changes of the sequence at x. Signs are taken from the sign bit, so an exact zero counts as
  * positive instead of being skipped: that differs from the textbook count only when x is exactly a
  * root of a member, which bisection midpoints and the fixed endpoints are not (to probability 0). */
-static int sturm_count(const sturm_seq *s, double x)
+OCT_INLINE int sturm_count(const sturm_seq *s, double x, double *px)
 {
     /* Horner on each member: the three-term recurrence s_k = (q s_{k-1} - s_{k-2}) / m is cheaper
      * but loses the sign where q s_{k-1} and s_{k-2} nearly cancel (it lost roots on 1e-3 of
      * random systems) */
-    int prev = signbit(horner(s->c[0], s->deg[0], x)) != 0, changes = 0;
+    if (s->regular8) { /* fully unrolled: constant degrees 8, 7, ..., 0 */
+        const double (*c)[OCT_DEG + 1] = (const double (*)[OCT_DEG + 1])s->c;
+        double v[9];
+        for (int k = 0; k < 9; ++k) {
+            double t = c[k][8 - k];
+            for (int i = 7 - k; i >= 0; --i)
+                t = t * x + c[k][i];
+            v[k] = t;
+        }
+        *px = v[0];
+        int changes = 0;
+        uint64_t prev;
+        memcpy(&prev, &v[0], sizeof prev);
+        for (int k = 1; k < 9; ++k) {
+            uint64_t cur;
+            memcpy(&cur, &v[k], sizeof cur);
+            changes += (int)((prev ^ cur) >> 63);
+            prev = cur;
+        }
+        return changes;
+    }
+    const double p0 = horner(s->c[0], s->deg[0], x);
+    *px = p0;
+    int prev = signbit(p0) != 0, changes = 0;
     for (int k = 1; k < s->len; ++k) {
         const int cur = signbit(horner(s->c[k], s->deg[k], x)) != 0;
         changes += prev ^ cur;
@@ -196,6 +292,15 @@ static int sturm_count(const sturm_seq *s, double x)
 /* Sign changes at +infinity (dir = 1) or -infinity (dir = -1): signs of the leading terms. */
 static int sturm_count_inf(const sturm_seq *s, int dir)
 {
+    if (s->regular8) { /* nonzero leading terms (trimmed in sturm_build), degrees 8 - k */
+        int changes = 0;
+        for (int k = 1; k < 9; ++k) {
+            /* adjacent degrees differ by one: at -infinity the (-1)^deg factors flip every pair */
+            const int diff = (s->c[k - 1][9 - k] < 0.0) != (s->c[k][8 - k] < 0.0);
+            changes += dir < 0 ? !diff : diff;
+        }
+        return changes;
+    }
     int changes = 0, prev = 0;
     for (int k = 0; k < s->len; ++k) {
         const double lead = s->c[k][s->deg[k]];
@@ -213,25 +318,27 @@ static int sturm_count_inf(const sturm_seq *s, int dir)
 /* Real roots of p (degree n <= 8) in (lo, hi]: Sturm counts isolate them by bisection, bracketed
  * Newton converges (a double root, counted once after the gcd, by Newton on p'). *close is set when
  * two roots had to be separated below 1e-3 of the interval (a cluster: see solve_hidden). */
-static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, int *close)
+static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, int *close, int *cnt_lo,
+                      int *cnt_hi, double *p_lo, double *p_hi)
 {
     const double *p = s->c[0];
     const int n = s->deg[0];
+    double stl[2 * OCT_DEG + 2], sth[2 * OCT_DEG + 2], spl[2 * OCT_DEG + 2], sph[2 * OCT_DEG + 2];
+    int svl[2 * OCT_DEG + 2], svh[2 * OCT_DEG + 2], top = 1, nr = 0, evals = 0;
+    /* the value of p at each end rides along with its count (member 0 of the chain) */
+    stl[0] = lo, sth[0] = hi, svl[0] = sturm_count(s, lo, &spl[0]), svh[0] = sturm_count(s, hi, &sph[0]);
+    *cnt_lo = svl[0], *cnt_hi = svh[0], *p_lo = spl[0], *p_hi = sph[0];
     if (n <= 0)
         return 0;
-    double stl[2 * OCT_DEG + 2], sth[2 * OCT_DEG + 2];
-    int svl[2 * OCT_DEG + 2], svh[2 * OCT_DEG + 2], top = 1, nr = 0, evals = 0;
-    stl[0] = lo, sth[0] = hi, svl[0] = sturm_count(s, lo), svh[0] = sturm_count(s, hi);
     const double tiny_w = 1e-3 * (hi - lo);
     while (top > 0 && nr < n) {
         --top;
-        const double a = stl[top], b = sth[top];
+        const double a = stl[top], b = sth[top], fa = spl[top], fb = sph[top];
         const int va = svl[top], vb = svh[top], cnt = va - vb;
         if (cnt <= 0)
             continue;
         if (cnt == 1 || b - a <= 4.0 * DBL_EPSILON * MAXD(fabs(a), fabs(b)) || evals >= 200 ||
             top + 2 > 2 * OCT_DEG + 2) {
-            const double fa = horner(p, n, a), fb = horner(p, n, b);
             if (cnt > 1)
                 *close = 1;
             if (fb == 0.0)
@@ -252,52 +359,90 @@ static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, i
         }
         if (b - a < tiny_w)
             *close = 1;
-        const double mid = 0.5 * (a + b);
-        const int vm = sturm_count(s, mid);
+        double mid = 0.5 * (a + b), fm;
+        int vm;
+        for (int retry = 0;; ++retry) {
+            vm = sturm_count(s, mid, &fm);
+            /* a split point that is itself a root (to rounding; p is scaled to max |p_i| = 1) has
+             * an ambiguous count, and a bracket ending on it can converge to it instead of the root
+             * inside (exact rational roots land on dyadic midpoints): split elsewhere */
+            if (fabs(fm) > 1e-11 || retry)
+                break;
+            mid = a + 0.5 * (b - a) * (1.0 + 0x1p-5);
+        }
         evals++;
-        /* right half first: roots come out ascending */
-        stl[top] = mid, sth[top] = b, svl[top] = vm, svh[top] = vb, top++;
-        stl[top] = a, sth[top] = mid, svl[top] = va, svh[top] = vm, top++;
+        /* right half first: roots come out ascending; halves without a root are not pushed */
+        if (vm > vb)
+            stl[top] = mid, sth[top] = b, spl[top] = fm, sph[top] = fb, svl[top] = vm, svh[top] = vb, top++;
+        if (va > vm)
+            stl[top] = a, sth[top] = mid, spl[top] = fa, sph[top] = fm, svl[top] = va, svh[top] = vm, top++;
     }
     return nr;
 }
 
-/* Values, gradients and relative residual (|f_j| / sum_i |k_ji m_i|, worst j) of the quadrics at z. */
-static double quadrics_eval(const double k[3][10], const double z[3], double f[3], double J[3][3])
+/* The three quadrics transposed, kt[i][j] = k[j][i] and akt = |kt| (lane 3 zero): the evaluations below
+ * then run over j in the inner loop, which vectorises (the same sums in the same order as per j). */
+typedef struct {
+    double kt[10][4], akt[10][4];
+} oct_quads;
+
+/* Term scales of the quadrics at z: S_j = sum_i |k_ji m_i(z)| (the denominator of the relative
+ * residual). */
+OCT_INLINE void quadrics_scale(const oct_quads *q, const double z[3], double S[4])
+{
+    const double a = fabs(z[0]), b = fabs(z[1]), c = fabs(z[2]);
+    const double am[9] = {a * a, b * b, c * c, a * b, a * c, b * c, a, b, c};
+    double sj[4];
+    for (int j = 0; j < 4; ++j)
+        sj[j] = q->akt[9][j];
+    for (int i = 0; i < 9; ++i)
+        for (int j = 0; j < 4; ++j)
+            sj[j] += q->akt[i][j] * am[i];
+    for (int j = 0; j < 4; ++j)
+        S[j] = sj[j] > 0.0 ? sj[j] : 1.0;
+}
+
+/* Values of the quadrics at z; returns the relative residual max_j |f_j| / S_j. */
+OCT_INLINE double quadrics_value(const oct_quads *q, const double z[3], const double S[4], double f[4])
 {
     const double a = z[0], b = z[1], c = z[2];
-    const double m[10] = {a * a, b * b, c * c, a * b, a * c, b * c, a, b, c, 1.0};
-    double r = 0.0;
-    for (int j = 0; j < 3; ++j) {
-        const double *kj = k[j];
-        double fj = 0.0, sj = 0.0;
-        for (int i = 0; i < 10; ++i) {
-            const double t = kj[i] * m[i];
-            fj += t, sj += fabs(t);
+    const double m[9] = {a * a, b * b, c * c, a * b, a * c, b * c, a, b, c};
+    for (int j = 0; j < 4; ++j)
+        f[j] = q->kt[9][j];
+    for (int i = 0; i < 9; ++i)
+        for (int j = 0; j < 4; ++j)
+            f[j] += q->kt[i][j] * m[i];
+    const double r0 = fabs(f[0]) / S[0], r1 = fabs(f[1]) / S[1], r2 = fabs(f[2]) / S[2];
+    return MAXD(r0, MAXD(r1, r2));
+}
+
+static double residual(const oct_quads *q, const double z[3])
+{
+    double f[4], S[4];
+    quadrics_scale(q, z, S);
+    return quadrics_value(q, z, S, f);
+}
+
+/* Newton on the three quadrics down to rounding level (relative residual 4 eps, the stopping rule
+ * of cpose__quadrics_polish, which the callers no longer need to run again); each step is kept only
+ * if the residual drops. The Jacobian is formed only where a step is taken; the term scales of the
+ * relative residual are those of the starting point (the iterates move by far less than their
+ * size: a fixed weighting makes the "residual dropped" comparisons consistent, and saves a third
+ * of each evaluation). */
+static double polish(const oct_quads *q, double z[3])
+{
+    double f[4], S[4];
+    quadrics_scale(q, z, S);
+    double r = quadrics_value(q, z, S, f);
+    for (int it = 0; it < 8 && r > 4.0 * DBL_EPSILON; ++it) {
+        double Jt[3][4]; /* Jt[c][j] = d f_j / d z_c */
+        for (int j = 0; j < 4; ++j) {
+            Jt[0][j] = 2.0 * q->kt[0][j] * z[0] + q->kt[3][j] * z[1] + q->kt[4][j] * z[2] + q->kt[6][j];
+            Jt[1][j] = 2.0 * q->kt[1][j] * z[1] + q->kt[3][j] * z[0] + q->kt[5][j] * z[2] + q->kt[7][j];
+            Jt[2][j] = 2.0 * q->kt[2][j] * z[2] + q->kt[4][j] * z[0] + q->kt[5][j] * z[1] + q->kt[8][j];
         }
-        f[j] = fj;
-        r = MAXD(r, fabs(fj) / (sj > 0.0 ? sj : 1.0));
-        J[j][0] = 2.0 * kj[0] * a + kj[3] * b + kj[4] * c + kj[6];
-        J[j][1] = 2.0 * kj[1] * b + kj[3] * a + kj[5] * c + kj[7];
-        J[j][2] = 2.0 * kj[2] * c + kj[4] * a + kj[5] * b + kj[8];
-    }
-    return r;
-}
-
-static double residual(const double k[3][10], const double z[3])
-{
-    double f[3], J[3][3];
-    return quadrics_eval(k, z, f, J);
-}
-
-/* Newton on the three quadrics while the relative residual is above 1e-13; each step is kept only if
- * the residual drops. One evaluation per iterate (values, Jacobian and residual together). */
-static double polish(const double k[3][10], double z[3])
-{
-    double f[3], J[3][3];
-    double r = quadrics_eval(k, z, f, J);
-    /* below 1e-13 the root is left to the caller's own polish (gp3p.c polishes every root) */
-    for (int it = 0; it < 8 && r > 1e-13; ++it) {
+        const double J[3][3] = {{Jt[0][0], Jt[1][0], Jt[2][0]}, {Jt[0][1], Jt[1][1], Jt[2][1]},
+                                {Jt[0][2], Jt[1][2], Jt[2][2]}};
         const double c0[3] = {J[1][1] * J[2][2] - J[1][2] * J[2][1], J[1][2] * J[2][0] - J[1][0] * J[2][2],
                               J[1][0] * J[2][1] - J[1][1] * J[2][0]};
         const double det = J[0][0] * c0[0] + J[0][1] * c0[1] + J[0][2] * c0[2];
@@ -309,27 +454,43 @@ static double polish(const double k[3][10], double z[3])
             {c0[1], J[0][0] * J[2][2] - J[0][2] * J[2][0], J[0][2] * J[1][0] - J[0][0] * J[1][2]},
             {c0[2], J[0][1] * J[2][0] - J[0][0] * J[2][1], J[0][0] * J[1][1] - J[0][1] * J[1][0]}};
         const double id = 1.0 / det;
-        double zn[3], fn[3], Jn[3][3];
-        for (int i = 0; i < 3; ++i)
+        double zn[3], fn[4];
+        double dz = 0.0;
+        for (int i = 0; i < 3; ++i) {
             zn[i] = z[i] - (adj[i][0] * f[0] + adj[i][1] * f[1] + adj[i][2] * f[2]) * id;
-        const double rn = quadrics_eval(k, zn, fn, Jn);
+            dz = MAXD(dz, fabs(zn[i] - z[i]));
+        }
+        if (r <= 1e-12 && dz <= 1e-10 * MAXD(1.0, MAXD(fabs(z[0]), MAXD(fabs(z[1]), fabs(z[2]))))) {
+            /* the last step from a point at rounding level: taken without a new evaluation */
+            for (int i = 0; i < 3; ++i)
+                z[i] = zn[i];
+            break;
+        }
+        const double rn = quadrics_value(q, zn, S, fn);
         if (!(rn < r))
             break;
-        for (int i = 0; i < 3; ++i) {
+        for (int i = 0; i < 3; ++i)
             z[i] = zn[i], f[i] = fn[i];
-            for (int jj = 0; jj < 3; ++jj)
-                J[i][jj] = Jn[i][jj];
-        }
         r = rn;
     }
     return r;
 }
 
+/* e[i][m] = sum_j Qi[i][j] k[j][src[m]] (E = Q^-1 f), from the transposed coefficients */
+OCT_INLINE void fill_e(const double Qi[3][3], const oct_quads *oq, const int src[7], double e[3][7])
+{
+    for (int i = 0; i < 3; ++i)
+        for (int m = 0; m < 7; ++m) {
+            const double *kc = oq->kt[src[m]];
+            e[i][m] = Qi[i][0] * kc[0] + Qi[i][1] * kc[1] + Qi[i][2] * kc[2];
+        }
+}
+
 /* Steps 2-4 for hidden variable hv with quadratic block Q; appends to sol[count..] (merging repeats
  * of solutions already there) and returns the new count or a negative status. *suspicious is set
  * when the result may be incomplete (clustered roots in h). */
-static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double sol[][3], int count, int max_sol,
-                        int *suspicious)
+static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[][3],
+                        int count, int max_sol, int *suspicious)
 {
     const int xv = hv == 0 ? 1 : 0, yv = hv == 2 ? 1 : 2;
     /* 2. E = Q^-1 f: the remaining coefficients of each quadric, as e[.] of gp3p_internal.h */
@@ -346,11 +507,15 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
         Qi[1][2] = (Q[0][2] * Q[1][0] - Q[0][0] * Q[1][2]) / det;
         Qi[2][2] = (Q[0][0] * Q[1][1] - Q[0][1] * Q[1][0]) / det;
     }
-    const int src[7] = {6 + xv, cross_idx(hv, xv), 6 + yv, cross_idx(hv, yv), 9, 6 + hv, hv};
+    /* source coefficients per hidden variable: x, hx, y, hy, 1, h, h^2 (constant tables: unrolled) */
+    static const int srcs[3][7] = {{7, 3, 8, 4, 9, 6, 0}, {6, 3, 8, 5, 9, 7, 1}, {6, 4, 7, 5, 9, 8, 2}};
     double e[3][7];
-    for (int i = 0; i < 3; ++i)
-        for (int m = 0; m < 7; ++m)
-            e[i][m] = Qi[i][0] * k[0][src[m]] + Qi[i][1] * k[1][src[m]] + Qi[i][2] * k[2][src[m]];
+    if (hv == 0)
+        fill_e((const double(*)[3])Qi, oq, srcs[0], e);
+    else if (hv == 1)
+        fill_e((const double(*)[3])Qi, oq, srcs[1], e);
+    else
+        fill_e((const double(*)[3])Qi, oq, srcs[2], e);
 
     /* 3. the octic and its real roots */
     double rows[3][3][5], p[OCT_DEG + 1], prev[OCT_DEG + 1];
@@ -373,7 +538,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
         while (nq > 0 && prev[nq] == 0.0)
             --nq;
     }
-    /* Roots with |h| <= 2 on p; the Sturm counts at +-1.8 and +-infinity tell whether any lie
+    /* Roots with |h| <= 2 on p; the Sturm counts at +-2 and +-infinity tell whether any lie
      * beyond, and only then is the reversal searched (|h| >= 1/0.56; the overlap is merged). */
     double hr[2 * OCT_DEG];
     int close = 0;
@@ -384,13 +549,19 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
      * less than 1e-9 relative, which the Newton polish of step 4 absorbs. Same for the reversal,
      * whose dropped terms are roots near h = 0, found on p. */
     int nps = np;
-    while (nps > 0 && fabs(p[nps]) * ldexp(1.0, nps) <= 1e-9)
+    while (nps > 0 && fabs(p[nps]) * (double)(1 << nps) <= 1e-9)
         --nps;
     sturm_build(p, nps, &sq);
-    int nh = real_roots(&sq, -2.0, 2.0, hr, &close);
-    const int outside = nps < np ? 1
-                                 : (sturm_count_inf(&sq, -1) - sturm_count(&sq, -1.8)) +
-                                       (sturm_count(&sq, 1.8) - sturm_count_inf(&sq, 1));
+    int c_lo, c_hi, c_dummy;
+    double p_lo, p_hi, p_dummy;
+    int nh = real_roots(&sq, -2.0, 2.0, hr, &close, &c_lo, &c_hi, &p_lo, &p_hi);
+    /* Roots beyond |h| = 2 by the counts at the ends, which the bisection computed anyway. A root at
+     * an end itself (|p(+-2)| <= 1e-10, p scaled to max |p_i| = 1) is outside the half-open search
+     * (-2, 2] or lost to the sign test there: it sends the search to the reversal as well, where
+     * it is interior (|u| = 0.5 < 0.56). */
+    const int outside = nps < np || !(fabs(p_lo) > 1e-10 && fabs(p_hi) > 1e-10)
+                            ? 1
+                            : (sturm_count_inf(&sq, -1) - c_lo) + (c_hi - sturm_count_inf(&sq, 1));
     if (outside > 0 && nq > 0) {
         double ur[OCT_DEG];
         sturm_seq sr;
@@ -398,7 +569,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
         while (nqs > 0 && fabs(prev[nqs]) * pow(0.56, nqs) <= 1e-9)
             --nqs;
         sturm_build(prev, nqs, &sr);
-        const int nu = real_roots(&sr, -0.56, 0.56, ur, &close);
+        const int nu = real_roots(&sr, -0.56, 0.56, ur, &close, &c_dummy, &c_dummy, &p_dummy, &p_dummy);
         for (int i = 0; i < nu; ++i) {
             const double u = ur[i];
             if (fabs(u) <= 1e-8)
@@ -412,7 +583,12 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                 hr[nh++] = h;
         }
     }
-    if (close)
+    /* A remainder that nearly vanishes (below 1e-8 of its quotient) means p and p' nearly share a
+     * factor: two roots within ~1e-4 (a near-double root), whose count the chain may get wrong in
+     * the last bit (a pair 6e-6 apart was lost when the quadric coefficients changed by rounding
+     * only). Treated as a cluster: the next hidden variable separates it. Fires on 0.4 % of the
+     * gP3P calls (1e5-trial protocol). */
+    if (close || sq.minrel < 1e-8)
         *suspicious = 1;
 
     /* 4. (x, y) from the kernel of M(h), then Newton on the original quadrics */
@@ -421,15 +597,19 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
         const int big = fabs(h) > 1.0;
         const double t = big ? 1.0 / h : h;
         double M[3][3];
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-                /* |h| > 1: every entry times u^4 (a common row factor) in the variable u = 1/h */
-                const double *c = rows[i][j];
-                if (big)
-                    M[i][j] = (((c[0] * t + c[1]) * t + c[2]) * t + c[3]) * t + c[4];
-                else
-                    M[i][j] = (((c[4] * t + c[3]) * t + c[2]) * t + c[1]) * t + c[0];
-            }
+        /* entry degrees of the generated rows (quadrics_octic_generated.c): [[3,2,2],[3,2,2],[4,3,3]];
+         * |h| > 1: every entry times u^4 (a common factor) in the variable u = 1/h */
+#define OCT_E2(c) (big ? (((c)[0] * t + (c)[1]) * t + (c)[2]) * t * t : ((c)[2] * t + (c)[1]) * t + (c)[0])
+#define OCT_E3(c) (big ? ((((c)[0] * t + (c)[1]) * t + (c)[2]) * t + (c)[3]) * t \
+                       : (((c)[3] * t + (c)[2]) * t + (c)[1]) * t + (c)[0])
+#define OCT_E4(c) (big ? (((((c)[0] * t + (c)[1]) * t + (c)[2]) * t + (c)[3]) * t + (c)[4]) \
+                       : ((((c)[4] * t + (c)[3]) * t + (c)[2]) * t + (c)[1]) * t + (c)[0])
+        M[0][0] = OCT_E3(rows[0][0]), M[0][1] = OCT_E2(rows[0][1]), M[0][2] = OCT_E2(rows[0][2]);
+        M[1][0] = OCT_E3(rows[1][0]), M[1][1] = OCT_E2(rows[1][1]), M[1][2] = M[0][1]; /* the same entry */
+        M[2][0] = OCT_E4(rows[2][0]), M[2][1] = OCT_E3(rows[2][1]), M[2][2] = OCT_E3(rows[2][2]);
+#undef OCT_E2
+#undef OCT_E3
+#undef OCT_E4
         /* kernel: the largest cross product of two rows; sine = its norm / product of the norms */
         double best_n = -1.0, best_s = 0.0, v[3] = {0, 0, 0}, rn[3]; /* squared row norms, sine */
         for (int i = 0; i < 3; ++i)
@@ -444,6 +624,8 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                 best_n = nn, v[0] = cr[0], v[1] = cr[1], v[2] = cr[2];
                 best_s = rn[ia] * rn[ib] > 0.0 ? nn / (rn[ia] * rn[ib]) : 0.0; /* sine^2 */
             }
+            if (pr == 0 && best_s >= 1e-2)
+                break; /* rows 0, 1 at an angle above 0.1 rad: a good kernel (polished below) */
         }
         double cand[3][3];
         int ncand = 1;
@@ -510,7 +692,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                 continue; /* (x, y) at infinity (|x| or |y| >= 1e8): not a finite solution */
             double z[3];
             z[hv] = h, z[xv] = w[1] / w[0], z[yv] = w[2] / w[0];
-            const double res = polish(k, z);
+            const double res = polish(oq, z);
             if (!(res <= 1e-9) || !isfinite(z[0] + z[1] + z[2]))
                 continue;
             accepted++;
@@ -526,7 +708,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
             if (dup >= 0) {
                 if (o_start <= dup)
                     *suspicious = 1;
-                if (res < residual(k, sol[dup]))
+                if (res < residual(oq, sol[dup]))
                     sol[dup][0] = z[0], sol[dup][1] = z[1], sol[dup][2] = z[2];
                 continue;
             }
@@ -539,7 +721,7 @@ static int solve_hidden(const double k[3][10], int hv, double Q[3][3], double so
                 int worst = -1;
                 double wr = res;
                 for (int o = 0; o < count; ++o) {
-                    const double ro = residual(k, sol[o]);
+                    const double ro = residual(oq, sol[o]);
                     if (ro > wr)
                         wr = ro, worst = o;
                 }
@@ -564,10 +746,21 @@ int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol)
 {
     if (!k || (!sol && max_sol > 0) || max_sol < 0)
         return CPOSE_ERR_INVALID_ARG;
-    for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 10; ++i)
-            if (!isfinite(k[j][i]))
-                return CPOSE_ERR_NONFINITE;
+    /* finite input, and |k| for the residual scales: an exponent field of all ones (Inf, NaN) plus
+     * one exponent unit carries into the sign bit (integer ORs vectorise) */
+    oct_quads oq;
+    uint64_t nonfinite = 0;
+    for (int i = 0; i < 10; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            uint64_t u;
+            memcpy(&u, &k[j][i], sizeof u);
+            nonfinite |= (u & 0x7ff0000000000000ULL) + 0x0010000000000000ULL;
+            oq.kt[i][j] = k[j][i], oq.akt[i][j] = fabs(k[j][i]);
+        }
+        oq.kt[i][3] = oq.akt[i][3] = 0.0;
+    }
+    if (nonfinite >> 63)
+        return CPOSE_ERR_NONFINITE;
 
     /* 1. hidden variables ranked by the conditioning of their quadratic block */
     double ratio[3], Qs[3][3][3];
@@ -603,7 +796,7 @@ int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol)
         if (pass > 0 && !(ratio[hv] >= 1e-12))
             break;
         int suspicious = 0;
-        const int st = solve_hidden(k, hv, Qs[hv], sol, count, max_sol, &suspicious);
+        const int st = solve_hidden(&oq, hv, Qs[hv], sol, count, max_sol, &suspicious);
         if (st < 0)
             return pass == 0 ? st : count;
         count = st;

@@ -232,6 +232,67 @@ START_TEST(test_quadric_coeffs)
 }
 END_TEST
 
+/* ---- stages 1-2 of the default route: depths instead of F1..F4 (cpose__gp3p_depth_space) --------
+ * Against the explicit closed-form route (cpose__gp3p_homography_space + cpose__gp3p_quadric_coeffs):
+ * the same isometric (a, b, c), so the same quadric coefficients to rounding; and for random (a, b, c)
+ * the depths reproduce H p_i = x_i + tau_i d_i with H = a F1 + b F2 + c F3 + F4, with x_i on line i. */
+START_TEST(test_depth_space)
+{
+    tu_rng g;
+    tu_seed(&g, 203);
+    tu_worst wk = { "depth-space quadrics vs F1..F4 quadrics (rel. max)", 0, 0 },
+             wh = { "depth-space H p_i = x_i + tau_i d_i", 0, 0 }, wx = { "foot points on their lines", 0, 0 };
+    for (int trial = 0; trial < 500; ++trial) {
+        inst I;
+        make_instance(&g, trial % 5 == 0, &I);
+        cpose__gp3p_frame f;
+        ck_assert_int_eq(cpose__gp3p_frame_setup(I.pw, I.d, I.m, &f), CPOSE_OK);
+        double F[4][9], k0[3][10], k1[3][10];
+        ck_assert_int_eq(cpose__gp3p_homography_space(&f, 0, F), CPOSE_OK);
+        cpose__gp3p_quadric_coeffs(&f, F, k0);
+        cpose__gp3p_depths D;
+        ck_assert_int_eq(cpose__gp3p_depth_space(&f, &D, k1), CPOSE_OK);
+        for (int j = 0; j < 3; ++j) {
+            double mx = 0.0, err = 0.0;
+            for (int i = 0; i < 10; ++i) {
+                mx = fmax(mx, fabs(k0[j][i]));
+                err = fmax(err, fabs(k0[j][i] - k1[j][i]));
+            }
+            tu_worst_update(&wk, err / mx);
+            ck_assert_double_le(err / mx, 1e-12);
+        }
+        for (int i = 0; i < 3; ++i) { /* d x x_i = -m_i */
+            double r[3];
+            cpose_vec3_cross(f.d + 3 * i, D.x + 3 * i, r);
+            for (int c = 0; c < 3; ++c) r[c] += f.m[3 * i + c];
+            tu_worst_update(&wx, sqrt(cpose_vec3_dot(r, r)));
+            ck_assert_double_le(sqrt(cpose_vec3_dot(r, r)), 1e-13 * (1.0 + sqrt(cpose_vec3_dot(D.x + 3 * i, D.x + 3 * i))));
+        }
+        ck_assert(D.V[1][0] == 0.0 && D.V[2][0] == 0.0 && D.V[2][1] == 0.0);
+        for (int s = 0; s < 5; ++s) {
+            double z[3] = { tu_normal(&g), tu_normal(&g), tu_normal(&g) }, H[9];
+            for (int e = 0; e < 9; ++e) H[e] = z[0] * F[0][e] + z[1] * F[1][e] + z[2] * F[2][e] + F[3][e];
+            for (int i = 0; i < 3; ++i) {
+                double tau = D.c4[i];
+                for (int l = 0; l < 3; ++l) tau += D.V[i][l] * z[l];
+                double Hp[3], e2 = 0.0, sc = 1.0;
+                cpose_mat3_vec(H, f.p + 3 * i, Hp);
+                for (int c = 0; c < 3; ++c) {
+                    const double v = D.x[3 * i + c] + tau * f.d[3 * i + c];
+                    e2 += (Hp[c] - v) * (Hp[c] - v);
+                    sc = fmax(sc, fabs(v));
+                }
+                tu_worst_update(&wh, sqrt(e2) / sc);
+                ck_assert_double_le(sqrt(e2) / sc, 1e-12);
+            }
+        }
+    }
+    tu_worst_report(&wk);
+    tu_worst_report(&wh);
+    tu_worst_report(&wx);
+}
+END_TEST
+
 /* ---- stage 3a: generated C0 / C1 / C2 fill against the polynomial products -------------------- */
 /* coefficient of b^i c^j a^p in the product b^mi c^mj f_q (the quadric's 10 terms, eq. 29) */
 static double product_coeff(const double k[3][10], int mi, int mj, int q, int i, int j, int p)
@@ -761,6 +822,50 @@ START_TEST(test_far_camera_origin)
 }
 END_TEST
 
+/* Two recorded instances (tools/bench/bench_gp3p.c generator) on which the default route once returned
+ * fewer poses than PEP14: a near-double root (a pair 6e-6 apart in c, counted wrongly by the Sturm
+ * chain when the quadric coefficients changed by rounding only; fixed by the small-remainder cluster
+ * test of quadrics_octic.c) and a far-point cluster (rig of size 50, points at 5e4: four roots of
+ * every hidden variable within 1e-3 relative; fixed by recentre_far in gp3p.c). Both routes must
+ * return the same set of poses, each satisfying the incidences. */
+START_TEST(test_recorded_clusters)
+{
+    static const double cases[2][27] = {
+        { -180.26690532091598, -145.10758367916094, -56.004213243008941, -329.81874132445921, -335.57258015767036,
+          -16.07424778166444, -124.26910499012462, -96.949793581704668, 174.76712883767044, -0.81023846979609471,
+          -0.52187742681727045, -0.26675376930995304, -0.61517349076653682, -0.70455254185503779, 0.35378989813690143,
+          -0.30157043188064087, 0.95234577491358885, 0.04574712689951009, 48.419107342459945, -108.85050524288484,
+          65.886972046670806, 25.836228595193724, 81.820776511108022, 207.86574005610686, -5.2547693027792528,
+          -5.3112932779120978, 75.92836752577476 },
+        { 6135.6236463412624, 19986.769144430022, -45317.101816448871, 5961.8866078641295, 20086.218633372977,
+          -45293.932610608077, 6060.6923915364523, 20285.901691360628, -45201.286206340308, 0.0045083685539305919,
+          0.0049013866291908311, 0.9999778252651873, 0.00050552220168146157, 0.0032791618753804479, 0.9999944957572009,
+          0.0021725670693475644, -0.0017481209784549177, 0.99999611200512883, 3.2321924778213167, 15.260173895564042,
+          -0.089369908972136869, -15.893705204213001, -9.6702308978848155, 0.039745092100816781, 14.913412893334584,
+          -24.731840807842342, -0.075634933563872492 } };
+    for (int c = 0; c < 2; ++c) {
+        const double *pw = cases[c], *d = cases[c] + 9, *m = cases[c] + 18;
+        cpose_pose A[8], B[8];
+        const int na = cpose_gp3p(pw, d, m, A);
+        const int nb = cpose__gp3p_ex(pw, d, m, NULL, CPOSE_GP3P_PEP14, B);
+        ck_assert_int_eq(nb, 4);
+        ck_assert_int_eq(na, nb);
+        double tn = 1.0;
+        for (int j = 0; j < nb; ++j) tn = fmax(tn, sqrt(cpose_vec3_dot(B[j].t, B[j].t)));
+        for (int i = 0; i < na; ++i) {
+            int found = 0;
+            for (int j = 0; j < nb && !found; ++j) {
+                double dr = 0.0, dt = 0.0;
+                for (int e = 0; e < 9; ++e) dr = fmax(dr, fabs(A[i].R[e] - B[j].R[e]));
+                for (int e = 0; e < 3; ++e) dt = fmax(dt, fabs(A[i].t[e] - B[j].t[e]));
+                found = dr <= 1e-6 && dt <= 1e-6 * tn;
+            }
+            ck_assert_msg(found, "case %d: default pose %d not among PEP14's", c, i);
+        }
+    }
+}
+END_TEST
+
 /* Far points (rig of size 50, points at depth 5000 with spread 500): the pose polish triggered by the
  * depth keeps the rotation at rounding level (median 1.7e-15 measured; 3.0e-14 without the depth rule). */
 START_TEST(test_far_points)
@@ -917,6 +1022,7 @@ int main(void)
     tcase_add_test(tc, test_nullspace);
     tcase_add_test(tc, test_nullspace_fast_contract);
     tcase_add_test(tc, test_quadric_coeffs);
+    tcase_add_test(tc, test_depth_space);
     tcase_add_test(tc, test_pep14_fill);
     tcase_add_test(tc, test_pep14_roots);
     tcase_add_test(tc, test_pep14_contract);
@@ -934,6 +1040,7 @@ int main(void)
     tcase_add_test(tc, test_plane_through_origin_and_scale);
     tcase_add_test(tc, test_far_camera_origin);
     tcase_add_test(tc, test_far_points);
+    tcase_add_test(tc, test_recorded_clusters);
     tcase_add_test(tc, test_nearly_collinear);
     tcase_add_test(tc, test_deterministic_and_batch);
     tcase_add_test(tc, test_degenerate_inputs);

@@ -103,6 +103,80 @@ def prove(n_trials=3):
                 assert d.is_zero, third
 
 
+class PolyVal:
+    """A polynomial in h: C names of its coefficients and their sympy values (in the e symbols)."""
+
+    def __init__(self, c, s):
+        self.c, self.s = c, s
+
+
+class PolyEmitter:
+    """Emits C statements for sums and products of polynomials in h, tracking the exact values."""
+
+    def __init__(self, lines):
+        self.lines = lines
+
+    def leaf(self, i, js):
+        return PolyVal([f"e[{i}][{j}]" for j in js], [e[i][j] for j in js])
+
+    def lin(self, name, terms):
+        """sum of sign * P over (sign, P) terms, coefficient-wise."""
+        n = max(len(P.c) for _, P in terms)
+        c, sv = [], []
+        for d in range(n):
+            parts, val = [], 0
+            for sg, P in terms:
+                if d < len(P.c):
+                    parts.append(("+ " if sg > 0 else "- ") + P.c[d])
+                    val += sg * P.s[d]
+            expr = " ".join(parts)
+            expr = expr[2:] if expr.startswith("+ ") else "-" + expr[2:]
+            self.lines.append(f"    const double {name}{d} = {expr};")
+            c.append(f"{name}{d}")
+            sv.append(sp.expand(val))
+        return PolyVal(c, sv)
+
+    def mul(self, name, P, Q):
+        c, sv = [], []
+        for d in range(len(P.c) + len(Q.c) - 1):
+            parts, val = [], 0
+            for i in range(len(P.c)):
+                j = d - i
+                if 0 <= j < len(Q.c):
+                    parts.append(f"{P.c[i]} * {Q.c[j]}")
+                    val += P.s[i] * Q.s[j]
+            self.lines.append(f"    const double {name}{d} = {' + '.join(parts)};")
+            c.append(f"{name}{d}")
+            sv.append(sp.expand(val))
+        return PolyVal(c, sv)
+
+
+def structured_rows(em):
+    """M(h) from A_i = e[i][0] + e[i][1] h, B_i = e[i][2] + e[i][3] h, G_i = e[i][4] + e[i][5] h + e[i][6] h^2
+    (E_1, E_2, E_3 = e[0], e[1], e[2]). Reducing x^2, xy, y^2 by E1..E3 by hand:
+      L1 = x E2 - y E1 = l0 + lx x + ly y,  l0 = -A2 G1 - (B2 - A1) G2 + B1 G3,
+           lx = G2 - A2 B2 + B1 A3,  ly = -G1 + B1 (B3 - A2) - B2 (B2 - A1);
+      L2 = y E2 - x E3 = k0 + kx x + lx y,  k0 = (B3 - A2) G2 - B2 G3 + A3 G1,  kx = (B3 - A2) A2 - A3 (B2 - A1) - G3;
+      y L1 = -(lx G2 + ly G3) - (lx A2 + ly A3) x + (l0 - lx B2 - ly B3) y.
+    main() checks each entry against the reduction by reduce_xy in exact arithmetic."""
+    A = [em.leaf(i, (0, 1)) for i in range(3)]
+    B = [em.leaf(i, (2, 3)) for i in range(3)]
+    G = [em.leaf(i, (4, 5, 6)) for i in range(3)]
+    d21 = em.lin("d21_", [(1, B[1]), (-1, A[0])])  # B2 - A1
+    d32 = em.lin("d32_", [(1, B[2]), (-1, A[1])])  # B3 - A2
+    l0 = em.lin("l0_", [(-1, em.mul("m1_", A[1], G[0])), (-1, em.mul("m2_", d21, G[1])),
+                        (1, em.mul("m3_", B[0], G[2]))])
+    lx = em.lin("lx_", [(1, G[1]), (-1, em.mul("m4_", A[1], B[1])), (1, em.mul("m5_", B[0], A[2]))])
+    ly = em.lin("ly_", [(-1, G[0]), (1, em.mul("m6_", B[0], d32)), (-1, em.mul("m7_", B[1], d21))])
+    k0 = em.lin("k0_", [(1, em.mul("m8_", d32, G[1])), (-1, em.mul("m9_", B[1], G[2])),
+                        (1, em.mul("m10_", A[2], G[0]))])
+    kx = em.lin("kx_", [(1, em.mul("m11_", d32, A[1])), (-1, em.mul("m12_", A[2], d21)), (-1, G[2])])
+    r0 = em.lin("r0_", [(-1, em.mul("m13_", lx, G[1])), (-1, em.mul("m14_", ly, G[2]))])
+    rx = em.lin("rx_", [(-1, em.mul("m15_", lx, A[1])), (-1, em.mul("m16_", ly, A[2]))])
+    ry = em.lin("ry_", [(1, l0), (-1, em.mul("m17_", lx, B[1])), (-1, em.mul("m18_", ly, B[2]))])
+    return [[l0, lx, ly], [k0, kx, lx], [r0, rx, ry]]
+
+
 def c_expr(expr):
     s = sp.ccode(expr)
     s = re.sub(r"pow\(([^(),]+), 2\)", r"\1*\1", s)
@@ -125,25 +199,27 @@ def main():
     lines.append(" * Checked by the generator in exact arithmetic: det M(h) is the monic eliminant of degree 8. */")
     lines.append('#include "gp3p_internal.h"')
     lines.append("")
-    lines.append("/* M(h)[r][col] = sum_d rows[r][col][d] h^d, columns act on (1, x, y); rows L1, L2, y*L1. */")
+    lines.append("/* M(h)[r][col] = sum_d rows[r][col][d] h^d, columns act on (1, x, y); rows L1, L2, y*L1.")
+    lines.append(" * Computed by polynomial arithmetic on A_i, B_i (linear) and G_i (quadratic in h), the form")
+    lines.append(" * of structured_rows() in the generator (checked there against the reduced syzygies). */")
     lines.append("void cpose__octic_rows(const double e[3][7], double rows[3][3][5])")
     lines.append("{")
+    em = PolyEmitter(lines)
+    srows = structured_rows(em)
+    # quadrics_octic.c evaluates M[1][2] as M[0][1] (the same polynomial lx, the same C names)
+    assert srows[0][1] is srows[1][2]
     degs = []
-    # common subexpressions over all entries
-    entries, flat = [], []
     for r in range(3):
         for c in range(3):
             P = sp.Poly(rows[r][c], h)
             assert P.degree() <= 4
-            for d in range(5):
-                flat.append(P.coeff_monomial(h ** d))
-                entries.append((r, c, d))
+            S = srows[r][c]
+            # the structured form is the same polynomial (exact arithmetic)
+            assert sp.expand(sum(co * h ** d for d, co in enumerate(S.s)) - rows[r][c]) == 0, (r, c)
             degs.append(P.degree())
-    reps, red = sp.cse(flat, symbols=sp.numbered_symbols("s"), optimizations="basic")
-    for sym, val in reps:
-        lines.append(f"    const double {sym} = {c_expr(val)};")
-    for (r, c, d), val in zip(entries, red):
-        lines.append(f"    rows[{r}][{c}][{d}] = {c_expr(val)};")
+            for d in range(5):
+                val = S.c[d] if d < len(S.c) else "0.0"
+                lines.append(f"    rows[{r}][{c}][{d}] = {val};")
     lines.append("}")
     lines.append("")
     deg = [degs[3 * r:3 * r + 3] for r in range(3)]
