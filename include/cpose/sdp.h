@@ -16,17 +16,22 @@ extern "C" {
 #endif
 
 enum {
-    CPOSE_SDP_PATH_FAST = 1,   /* structure-aware certificate around the polished local optimum */
-    CPOSE_SDP_PATH_FULL = 2,   /* full first-order SDP */
-    CPOSE_SDP_PATH_SEARCH = 3  /* multi-start local search, then the same certificate */
+    CPOSE_SDP_PATH_FAST = 1,   /* first-order certificate (alternating projections) at the polished
+                                  local optimum */
+    CPOSE_SDP_PATH_FULL = 2,   /* second-order certificate: interior-point (barrier Newton) method on
+                                  the dual LMI reduced to the complement of the two minimisers; with
+                                  full_sdp also after the moment ADMM (the primal of eq. 34) */
+    CPOSE_SDP_PATH_SEARCH = 3  /* multi-start local search found a better minimum, then certified */
 };
 
 typedef struct {
     double gap_tol;        /* certified when relative gap <= gap_tol; <= 0: 1e-6 */
-    int max_iterations;    /* cap for the SDP iterations; <= 0: default */
-    int full_sdp;          /* nonzero: skip the fast path */
-    int use_lapacke;       /* nonzero: LAPACKE eigen backend; the core is libm-only and returns
-                              CPOSE_ERR_NOT_SUPPORTED (no backend is wired in this version) */
+    int max_iterations;    /* cap on the Newton steps of the second-order certificate; <= 0: 120 */
+    int full_sdp;          /* nonzero: skip the first-order certificate (ADMM + second-order only) */
+    int use_lapacke;       /* nonzero: eigen-decompositions through LAPACKE dsyevr. Honoured only by
+                              cpose_relpose_sdp_lapacke (cpose/sdp_lapacke.h, library cpose_lapacke,
+                              built with CPOSE_WITH_LAPACKE); the libm-only core cpose_relpose_sdp
+                              cannot link LAPACKE and returns CPOSE_ERR_NOT_SUPPORTED */
 } cpose_sdp_options;
 
 typedef struct {
@@ -47,9 +52,10 @@ typedef struct {
  * INVALID_ARG (NULL, gap_tol >= 1 or NaN), TOO_FEW_POINTS, NONFINITE, DEGENERATE, NOT_SUPPORTED.
  * rep->lower_bound is rigorous up to the rounding of one 30 x 30 eigenvalue computation; when eta is
  * below its rounding floor (noise-free data) lower_bound = 0, gap = 0 and certified = 1.
- * rep->iterations counts all iterations (local refinement, certificate, first-order SDP);
+ * rep->iterations counts all iterations (local refinement, certificate iterations and Newton steps, ADMM);
  * rep->primal_residual: sum of |class sums| of the multiplier matrix Q(alpha) (0 for an exact
- * zero polynomial); rep->dual_residual: max(0, -lambda_min) of the scaled Z = P / eta - S + Q. */
+ * zero polynomial); rep->dual_residual: max(0, -lambda_min) of the scaled Z = P / eta - S + Q.
+ * Stack: about 330 KB in the worst case (mostly the 209 x 209 Schur matrix of the second-order stage). */
 int cpose_relpose_sdp(const double *x1, const double *x2, size_t n,
                       const cpose_sdp_options *opt, cpose_relpose_result *res, cpose_sdp_report *rep);
 

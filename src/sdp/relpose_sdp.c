@@ -5,15 +5,17 @@
  *   1. Rd (9 x 9 square root of the data matrix C), P = (Rd L)^T (Rd L).
  *   2. Local optimum: LIN (8-point; all 7-point solutions for n = 7) -> EMMG -> undamped Gauss-Newton
  *      polish to the rounding floor.
- *   3. Fast path: dual point of eq. 34 by alternating projections (sdp_fastcert.c) at that optimum.
- *   5. Otherwise (first, as it is cheap) a deterministic multi-start local search over 60 rotations
- *      (binary icosahedral group), polish, certificate again by the fast path.
- *   4. Otherwise the full first-order SDP: Douglas-Rachford splitting on the dual LMI (same two sets,
- *      converges where alternating projections stall) and the moment ADMM (sdp_admm.c) warm-started
- *      at the best point, extraction (sdp_extract.c), polish, certificate again.
- * full_sdp = 1 skips 3 and 5: ADMM + extraction first, then Douglas-Rachford, then the search.
- * Certificate: Z = P + Q(alpha) - s S with s = eta*, Q(alpha) = eta* (G - P / eta* + S) rebuilt from
- * the final Gram matrix G; on |r| = |t| = 1, y^T S y = 1 and |y| <= 1, so for every feasible (r, t)
+ *   3. Fast path: a dual point of eq. 34 at that optimum by alternating projections in its canonical
+ *      frame (sdp_frame.c; only the eigenpairs below the margin, sdp_eig_low.c).
+ *   4. Otherwise, from where it stopped, the second-order certificate: a barrier (interior-point)
+ *      Newton method on the reduced dual (sdp_frame.c), which either certifies or proves that no dual
+ *      point exists at this eta* (a local minimum, or a relaxation gap).
+ *   5. Otherwise a deterministic multi-start local search over 60 rotations (binary icosahedral group),
+ *      then the moment ADMM (sdp_admm.c, the primal of eq. 34) warm-started at the best point with
+ *      extraction (sdp_extract.c); a better point is polished and certified by 3-4 again.
+ * full_sdp = 1: the ADMM + extraction first, then the second-order certificate only, then the search.
+ * Certificate: Z = P + Q(alpha) - s S with s = eta*, Q(alpha) = eta* Q rebuilt in the original frame
+ * from the final multipliers (sdp_frame.c: Q = T^-T Q' T^-1), G = P / eta* - S + Q; on |r| = |t| = 1, y^T S y = 1 and |y| <= 1, so for every feasible (r, t)
  *   eta - s = y^T Z y + y^T (Q(alpha) - Q_exact) y >= min(0, lambda_min(Z)) - sum_c |res_c|,
  * res_c the (rounding-level, ~eps |Q|) class sums of Q(alpha) (each monomial is <= 1 in modulus
  * there). Hence s_cert = eta* (1 + min(0, lambda_min(G)) - sum_c |res_c|) bounds min eta from below,
@@ -27,7 +29,7 @@
 #include "relpose/relpose_internal.h"
 #include "sdp/sdp_internal.h"
 
-enum { kPolishIt = 12, kFastIt = 60, kFullIt = 1500, kAdmmIt = 400, kSearchIt = 40 };
+enum { kPolishIt = 12, kFastIt = 60, kNewtonIt = 120, kAdmmIt = 400, kSearchIt = 40 };
 
 typedef struct {
     double R[9], t[3], eta;
@@ -36,7 +38,7 @@ typedef struct {
 
 typedef struct {
     double lower, gap, lmin, resid;
-    int certified, iterations;
+    int certified, iterations, second_order;
 } certificate;
 
 static double eta_of(const double Rd[81], const double R[9], const double t[3])
@@ -104,17 +106,34 @@ static void from_essential(cand *best, const double Rd[81], const double M[9], i
     consider(best, Rd, R, t, iters);
 }
 
-static void certify(const double P[900], const cand *c, double tol, int max_it, int dr, double eta_floor,
-                    certificate *ct)
+/* margin of W in the first-order search (units of S; 1e-3 and 1e-2 tried: same within the noise) */
+static const double kDelta = 1e-4;
+
+static void evaluate(const cpose__sdp_frame *fr, const double D[784], double eta, double tol, certificate *ct)
 {
-    double y1[30], y2[30], G[900];
+    double Q[900];
+    cpose__sdp_cert cert;
+    if (cpose__sdp_frame_certificate(fr, D, Q, &cert) < 0) return;
+    double s = eta * (1.0 + fmin(0.0, cert.lambda_min) - cert.residual);
+    ct->lmin = cert.lambda_min;
+    ct->resid = cert.residual;
+    ct->lower = s > 0.0 ? s : 0.0;
+    ct->gap = (eta - ct->lower) / eta;
+    ct->certified = ct->gap <= tol;
+}
+
+/* Dual certificate at the candidate c: first-order search (fast_it iterations, 0: none), then the
+ * barrier Newton method (newton_it steps, 0: none) from where it stopped. */
+static void certify(const double P[900], const cand *c, double tol, int fast_it, int newton_it,
+                    double eta_floor, const cpose__sdp_backend *be, certificate *ct)
+{
     ct->certified = 0;
+    ct->second_order = 0;
     ct->iterations = 0;
     ct->lower = 0.0;
     ct->gap = 1.0;
     ct->lmin = -HUGE_VAL;
     ct->resid = HUGE_VAL;
-    y_pair(c->R, c->t, y1, y2);
     /* eta from the square root (|Rd e|^2, relative accuracy ~1e-12), not y^T P y (absolute error
      * ~eps lambda_max(P), i.e. ~1e-8 relative here). */
     double eta = c->eta;
@@ -125,15 +144,27 @@ static void certify(const double P[900], const cand *c, double tol, int max_it, 
         ct->resid = 0.0;
         return;
     }
-    cpose__sdp_cert cert;
-    if (cpose__sdp_fast_cert(P, y1, y2, eta, tol, max_it, dr, G, &cert) < 0) return;
-    ct->iterations = cert.iterations;
-    ct->lmin = cert.lambda_min;
-    ct->resid = cert.residual;
-    double s = eta * (1.0 + fmin(0.0, cert.lambda_min) - cert.residual);
-    ct->lower = s > 0.0 ? s : 0.0;
-    ct->gap = (eta - ct->lower) / eta;
-    ct->certified = ct->gap <= tol;
+    double r[4], D[784];
+    cpose__sdp_frame fr;
+    cpose__sdp_quat_from_rot(c->R, r);
+    if (cpose__sdp_frame_init(P, r, c->t, eta, be, &fr, D) < 0) return;
+    int it = 0, ok = 0;
+    if (fast_it > 0) {
+        ok = cpose__sdp_frame_ap(&fr, kDelta, fast_it, D, &it);
+        ct->iterations += it;
+        if (ok < 0) return;
+        if (ok) {
+            evaluate(&fr, D, eta, tol, ct);
+            if (ct->certified) return;
+        }
+    }
+    if (newton_it > 0) {
+        ok = cpose__sdp_frame_newton(&fr, fmax(1e-3 * tol, 1e-9), newton_it, D, &it);
+        ct->iterations += it;
+        ct->second_order = 1;
+        if (ok < 0) return;
+    }
+    evaluate(&fr, D, eta, tol, ct);
 }
 
 /* 60 rotations of the binary icosahedral group (the 600-cell vertices up to sign). */
@@ -199,8 +230,24 @@ static void search(cand *best, const double Rd[81], int *iters)
     }
 }
 
-int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_sdp_options *opt,
-                      cpose_relpose_result *res, cpose_sdp_report *rep)
+/* The moment ADMM (primal of eq. 34) warm-started at the best point, extraction, EMMG and polish. */
+static void admm_relocate(cand *best, const double Rd[81], const double P[900], double trC, double eta_floor,
+                          const cpose__sdp_backend *be, int *iters)
+{
+    double y1[30], y2[30], X[900], Zs[900], res[2];
+    y_pair(best->R, best->t, y1, y2);
+    for (int i = 0; i < 30; ++i)
+        for (int j = 0; j < 30; ++j) X[30 * i + j] = 0.5 * (y1[i] * y1[j] + y2[i] * y2[j]);
+    double scale = best->eta > eta_floor ? best->eta : trC;
+    int k = cpose__sdp_admm(P, scale, kAdmmIt, 1e-9, be, X, Zs, res);
+    if (k < 0) return;
+    *iters += k;
+    double E[9], t[3];
+    if (cpose__sdp_extract(X, E, t, NULL) >= 0) from_essential(best, Rd, E, iters);
+}
+
+int cpose__relpose_sdp_run(const double *x1, const double *x2, size_t n, const cpose_sdp_options *opt,
+                           cpose_relpose_result *res, cpose_sdp_report *rep, const cpose__sdp_backend *be)
 {
     if (!res) return CPOSE_ERR_INVALID_ARG;
     res->status = CPOSE_ERR_INVALID_ARG;
@@ -217,14 +264,14 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
     int st = cpose__relpose_check_input(x1, x2, n, 7);
     if (st < 0) return res->status = st;
     double gap_tol = 1e-6;
-    int max_it = kFullIt, full = 0;
+    int newton_it = kNewtonIt, full = 0;
     if (opt) {
         if (isnan(opt->gap_tol) || opt->gap_tol >= 1.0) return res->status = CPOSE_ERR_INVALID_ARG;
         if (opt->gap_tol > 0.0) gap_tol = opt->gap_tol;
-        if (opt->max_iterations > 0) max_it = opt->max_iterations;
+        if (opt->max_iterations > 0) newton_it = opt->max_iterations;
         full = opt->full_sdp != 0;
-        /* The LAPACKE eigen backend is not wired into the core (libm only): see tools/bench/results/sdp.md. */
-        if (opt->use_lapacke) return res->status = CPOSE_ERR_NOT_SUPPORTED;
+        /* The core is libm-only: the LAPACKE backend is in cpose_lapacke (cpose_relpose_sdp_lapacke). */
+        if (opt->use_lapacke && !be->lapacke) return res->status = CPOSE_ERR_NOT_SUPPORTED;
     }
 
     double Rd[81], P[900];
@@ -260,47 +307,25 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
 
     certificate ct;
     int path = CPOSE_SDP_PATH_FAST, cert_it = 0;
-    double admm_res[2] = {0.0, 0.0};
     ct.certified = 0;
     ct.iterations = 0;
-    if (!full) {
-        /* 3. fast path: alternating projections at the polished local optimum */
-        certify(P, &best, gap_tol, kFastIt, 0, eta_floor, &ct);
-        cert_it += ct.iterations;
-        if (!ct.certified) {
-            /* 5 (first, it is cheap). multi-start search: a better basin is certified the same way */
-            cand before = best;
-            search(&best, Rd, &iters);
-            if (best.eta < before.eta * (1.0 - 1e-9)) {
-                path = CPOSE_SDP_PATH_SEARCH;
-                certify(P, &best, gap_tol, kFastIt, 0, eta_floor, &ct);
-                cert_it += ct.iterations;
-            }
-        }
-    }
+    /* 3. first-order certificate at the polished local optimum, then (4.) the second-order one (interior
+     * point on the reduced dual) from where it stopped. full_sdp: the moment ADMM (the primal of
+     * eq. 34) locates the basin first, and the certificate is second-order only. */
+    if (full) admm_relocate(&best, Rd, P, trC, eta_floor, be, &iters);
+    /* (running the search before the second-order stage: max time 55 -> 36 ms at N = 7, but the
+     * median 3.6 -> 7.8 ms, as the search costs ~5 ms and finds nothing on most instances) */
+    certify(P, &best, gap_tol, full ? 0 : kFastIt, newton_it, eta_floor, be, &ct);
+    cert_it += ct.iterations;
+    if (full || ct.second_order) path = CPOSE_SDP_PATH_FULL;
     for (int round = 0; round < 2 && !ct.certified; ++round) {
-        /* 4. full first-order SDP: the moment ADMM (primal) locates the global basin (first round with
-         * full_sdp, second round otherwise), Douglas-Rachford on the dual LMI certifies. */
-        int use_admm = full ? (round == 0) : (round == 1);
+        /* 5. not tight at this point (a local minimum): multi-start search, then the ADMM */
         cand before = best;
-        if (use_admm) {
-            double y1[30], y2[30], X[900], Zs[900];
-            y_pair(best.R, best.t, y1, y2);
-            for (int i = 0; i < 30; ++i)
-                for (int j = 0; j < 30; ++j) X[30 * i + j] = 0.5 * (y1[i] * y1[j] + y2[i] * y2[j]);
-            double scale = best.eta > eta_floor ? best.eta : trC;
-            int k = cpose__sdp_admm(P, scale, kAdmmIt, 1e-9, X, Zs, admm_res);
-            if (k >= 0) {
-                iters += k;
-                double E[9], t[3];
-                if (cpose__sdp_extract(X, E, t, NULL) >= 0) from_essential(&best, Rd, E, &iters);
-            }
-        } else if (full) {
-            search(&best, Rd, &iters);
-        }
-        if (round == 1 && !(best.eta < before.eta * (1.0 - 1e-9))) break; /* nothing new to certify */
-        path = (full || use_admm || best.eta == before.eta) ? CPOSE_SDP_PATH_FULL : CPOSE_SDP_PATH_SEARCH;
-        certify(P, &best, gap_tol, max_it, 1, eta_floor, &ct);
+        if (round == 0) search(&best, Rd, &iters);
+        else if (!full) admm_relocate(&best, Rd, P, trC, eta_floor, be, &iters);
+        if (!(best.eta < before.eta * (1.0 - 1e-9))) continue; /* nothing new to certify */
+        path = round == 0 ? CPOSE_SDP_PATH_SEARCH : CPOSE_SDP_PATH_FULL;
+        certify(P, &best, gap_tol, kFastIt, newton_it, eta_floor, be, &ct);
         cert_it += ct.iterations;
     }
     iters += cert_it;
@@ -327,4 +352,11 @@ int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_
         rep->dual_residual = ct.lmin < 0.0 ? -ct.lmin : 0.0;
     }
     return res->status;
+}
+
+int cpose_relpose_sdp(const double *x1, const double *x2, size_t n, const cpose_sdp_options *opt,
+                      cpose_relpose_result *res, cpose_sdp_report *rep)
+{
+    const cpose__sdp_backend core = {cpose_sym_eig, cpose__sdp_eig_below, 0};
+    return cpose__relpose_sdp_run(x1, x2, n, opt, res, rep, &core);
 }

@@ -21,10 +21,10 @@ static void project_affine(double X[900], const double SM[900], double smn)
     for (int i = 0; i < 900; ++i) X[i] += mu * SM[i];
 }
 
-static int project_psd(const double A[900], double Y[900])
+static int project_psd(const cpose__sdp_backend *be, const double A[900], double Y[900])
 {
     double w[30], V[900];
-    int st = cpose_sym_eig(A, 30, w, V);
+    int st = be->sym_eig(A, 30, w, V);
     if (st < 0) return st;
     for (int i = 0; i < 900; ++i) Y[i] = 0.0;
     for (int c = 0; c < 30; ++c) {
@@ -39,8 +39,8 @@ static int project_psd(const double A[900], double Y[900])
     return CPOSE_OK;
 }
 
-int cpose__sdp_admm(const double P[900], double scale, int max_it, double tol, double X[900],
-                    double Zs[900], double res[2])
+int cpose__sdp_admm(const double P[900], double scale, int max_it, double tol, const cpose__sdp_backend *be,
+                    double X[900], double Zs[900], double res[2])
 {
     double SM[900], Y[900], Lam[900], T[900], Yo[900];
     /* S restricted to the moment-consistent subspace, for the constraint <S, X> = 1. */
@@ -56,7 +56,7 @@ int cpose__sdp_admm(const double P[900], double scale, int max_it, double tol, d
         for (int i = 0; i < 900; ++i) X[i] = Y[i] - (P[i] / scale + Lam[i]) / rho;
         project_affine(X, SM, smn);
         for (int i = 0; i < 900; ++i) { Yo[i] = Y[i]; T[i] = X[i] + Lam[i] / rho; }
-        int st = project_psd(T, Y);
+        int st = project_psd(be, T, Y);
         if (st < 0) return st;
         double rr = 0.0, ss = 0.0, nx = 0.0;
         for (int i = 0; i < 900; ++i) {

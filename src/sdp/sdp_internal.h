@@ -54,8 +54,14 @@ void cpose__sdp_project_moment(double X[900]);
 double cpose__sdp_gram_residual(const double G[900], const double b[210]);
 /* Cholesky of A + shift I (30 x 30); returns 1 if positive definite. */
 int cpose__sdp_chol_ok(const double A[900], double shift);
-/* Smallest eigenvalue of the symmetric 30 x 30 A. */
-int cpose__sdp_lambda_min(const double A[900], double *lmin);
+/* Sum over the 210 classes of |class sum of Q| (0 exactly for a Gram matrix of the zero polynomial). */
+double cpose__sdp_zero_residual(const double Q[900]);
+
+/* ---- low end of a symmetric spectrum (sdp_eig_low.c) ---- */
+/* The k eigenpairs of the symmetric n x n A (full storage, n <= CPOSE_SYMEIG_MAX_N) with eigenvalue
+ * below thresh: w[0..k) ascending, V (n x n row-major) columns 0..k-1. Accuracy as cpose_sym_eig
+ * (|w - w_exact| <~ eps |A|, residuals checked, falling back to cpose_sym_eig otherwise). */
+int cpose__sdp_eig_below(const double *A, int n, double thresh, double *w, double *V, int *k);
 
 /* ---- polishing (sdp_polish.c) ---- */
 /* Undamped Gauss-Newton on R in SO(3), |t| = 1 for eta = |Rd vec([t]x R)|^2 until the step is at the
@@ -65,27 +71,73 @@ int cpose__sdp_polish(const double Rd[81], double R[9], double t[3], int max_it,
 /* Damped (Levenberg-Marquardt) local search from (R, t) for the multi-start fallback. */
 int cpose__sdp_descend(const double Rd[81], double R[9], double t[3], int max_it, double *eta);
 
-/* ---- fast certificate (sdp_fastcert.c) ---- */
+/* ---- eigen backend ---- */
+/* The symmetric eigensolvers of the certificate and of the ADMM: the core's (cpose_sym_eig and
+ * cpose__sdp_eig_below) or, in the optional library cpose_lapacke, LAPACKE dsyevr
+ * (src/lapacke/sdp_lapacke.c). Same contracts as the core functions. */
+typedef struct {
+    int (*sym_eig)(const double *A, int n, double *w, double *V);
+    int (*eig_below)(const double *A, int n, double thresh, double *w, double *V, int *k);
+    int lapacke;  /* nonzero: honours opt->use_lapacke (else that option is CPOSE_ERR_NOT_SUPPORTED) */
+} cpose__sdp_backend;
+/* cpose_relpose_sdp with the given backend. */
+int cpose__relpose_sdp_run(const double *x1, const double *x2, size_t n, const cpose_sdp_options *opt,
+                           cpose_relpose_result *res, cpose_sdp_report *rep, const cpose__sdp_backend *be);
+
+/* ---- certificate summary (sdp_frame.c) ---- */
 typedef struct {
     double lambda_min;   /* smallest eigenvalue of G = P / eta - S + Q (the scaled Z) */
     double residual;     /* sum over classes of |class sum of Q| (exactly 0 for Q in Q(alpha)) */
     int iterations;
 } cpose__sdp_cert;
-/* Alternating projections between {U W U^T : W >= delta I} (U: complement of span{y1, y2}) and the
- * affine Gram space P / eta - S + Q(alpha), Anderson-accelerated. Q (output) is the final multiplier
- * matrix Q(alpha); the certificate is s_cert = eta (1 + min(0, lambda_min(P / eta - S + Q)) - residual).
- * douglas_rachford != 0: Douglas-Rachford splitting between the same two sets instead.
- * Stops when lambda_min(G) >= -tol / 2 or after max_it iterations. Returns CPOSE_OK or a status. */
-int cpose__sdp_fast_cert(const double P[900], const double y1[30], const double y2[30], double eta,
-                         double tol, int max_it, int douglas_rachford, double Q[900],
-                         cpose__sdp_cert *cert);
+
+/* ---- canonical frame of a candidate minimiser (sdp_frame.c) ---- */
+/* With A e1 = r*, A e4 = (0, t*) (x) r* (the twisted pair) and B e3 = t* (A, B orthogonal),
+ * y(A r', B t') = T y(r', t'), T = Sym2(A) (x) B, sends the two minimisers to e_2 and e_29. A dual
+ * point G = P / eta* - S + Q (Q in Q(alpha)) with G y1 = G y2 = 0 is then G = T^-T G' T^-1 with
+ * G' zero on rows 2, 29 (up to the stationarity residual nfix) and W = C + D on the other 28
+ * indices, D subject to one linear condition per monomial class (class sum of D = dc). */
+enum { CPOSE__SDP_NB = 28, CPOSE__SDP_NBB = 784, CPOSE__SDP_MFREE = 232 };
+typedef struct {
+    double T[900], Ti[900];      /* y = T y' and T^-1 = Sym2(A^T) (x) B^T */
+    double B0[900];              /* P / eta* - S */
+    double Bc[900];              /* T^T B0 T */
+    double C[CPOSE__SDP_NBB];    /* its 28 x 28 block */
+    double dc[CPOSE__SDP_NCLASS];   /* class sums required of D (0 for classes outside the block) */
+    double winv[CPOSE__SDP_NCLASS]; /* 1 / weight of the block entries of each class (0: none) */
+    double nfix[CPOSE__SDP_NCLASS]; /* G' on classes without block entries (stationarity residual) */
+    unsigned char pu[CPOSE__SDP_MFREE][2], pv[CPOSE__SDP_MFREE][2]; /* free directions M_u - M_v */
+    int m;                       /* number of free directions (208) */
+    unsigned short bstart[CPOSE__SDP_NCLASS + 1]; /* block entries of class c: bidx[bstart[c] ..) */
+    unsigned short bidx[465];    /* 28 i + j (i <= j) of each block entry, in class-pair order */
+    signed char blk[30];         /* block index of each of the 30 indices, -1 for 2 and 29 */
+    const cpose__sdp_backend *be;
+} cpose__sdp_frame;
+/* Frame of (r*, t*) (r* the unit quaternion of R*, |t*| = 1) at eta* > 0; D0 (may be NULL): the
+ * least-norm admissible D. */
+int cpose__sdp_frame_init(const double P[900], const double r[4], const double t[3], double eta,
+                          const cpose__sdp_backend *be, cpose__sdp_frame *f, double D0[784]);
+/* Frobenius projection of D onto the admissible set (class sums of the block entries = dc). */
+void cpose__sdp_frame_project(const cpose__sdp_frame *f, double D[784]);
+/* Alternating projections (Anderson-accelerated) between {W >= delta I} and the admissible set,
+ * from D (in/out, admissible). Returns 1 when C + D is positive definite (a candidate certificate),
+ * 0 otherwise, or a negative status; *iters receives the iterations. */
+int cpose__sdp_frame_ap(const cpose__sdp_frame *f, double delta, int max_it, double D[784], int *iters);
+/* Barrier (interior-point) Newton method: maximise tau s.t. C + D(beta) - tau I > 0 over the free
+ * directions, from D (in/out, admissible); stops once tau > margin (returns 1), when max tau < 0 is
+ * proven (not tight at this point, returns 0), or after max_it steps (0). Stack: ~0.25 MB. */
+int cpose__sdp_frame_newton(const cpose__sdp_frame *f, double margin, int max_it, double D[784], int *iters);
+/* Q = T^-T (G' - Bc) T^-1 in the original frame, lambda_min(P / eta* - S + Q) and the zero-polynomial
+ * residual of Q (cert->iterations untouched). */
+int cpose__sdp_frame_certificate(const cpose__sdp_frame *f, const double D[784], double Q[900],
+                                 cpose__sdp_cert *cert);
 
 /* ---- full first-order SDP (sdp_admm.c) ---- */
 /* ADMM on the moment problem min <P / scale, X> s.t. X >= 0, X moment-consistent, <S, X> = 1,
  * warm-started from X (in/out). Also returns the dual slack estimate Zs (scaled by 1 / scale).
  * Returns the iterations used; primal/dual residuals in res[2]. */
-int cpose__sdp_admm(const double P[900], double scale, int max_it, double tol, double X[900],
-                    double Zs[900], double res[2]);
+int cpose__sdp_admm(const double P[900], double scale, int max_it, double tol, const cpose__sdp_backend *be,
+                    double X[900], double Zs[900], double res[2]);
 
 /* ---- extraction (sdp_extract.c) ---- */
 /* From a moment matrix X (30 x 30, PSD, rank 2 at a tight optimum): M_E = L X L^T has rank 1 and

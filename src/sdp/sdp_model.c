@@ -161,11 +161,9 @@ int cpose__sdp_chol_ok(const double A[900], double shift)
     return 1;
 }
 
-int cpose__sdp_lambda_min(const double A[900], double *lmin)
+double cpose__sdp_zero_residual(const double Q[900])
 {
-    double w[30];
-    int st = cpose_sym_eig(A, 30, w, NULL);
-    if (st < 0) return st;
-    *lmin = w[0];
-    return CPOSE_OK;
+    double s = 0.0;
+    for (int c = 0; c < 210; ++c) s += fabs(class_sum(Q, c));
+    return s;
 }

@@ -10,6 +10,8 @@
 
 enum { NMAX = 200 };
 
+static const cpose__sdp_backend kCore = {cpose_sym_eig, cpose__sdp_eig_below, 0};
+
 static void rand_quat(tu_rng *g, double r[4])
 {
     double n = 0.0;
@@ -248,44 +250,175 @@ static void known_problem(const double R0[9], const double t0[3], double c, doub
     cpose__sdp_build_P(Rd, P, NULL);
 }
 
-START_TEST(test_fast_cert_known)
+/* y of the canonical frame: T y(e1, e3) = y1, T y(e4, e3) = +-y2 (the twisted pair), T^-1 T = I */
+static void check_frame_maps(const cpose__sdp_frame *fr, const double y1[30], const double y2[30])
 {
+    double e1[4] = {1, 0, 0, 0}, e4[4] = {0, 0, 0, 1}, e3[3] = {0, 0, 1}, ya[30], yb[30];
+    cpose__sdp_y(e1, e3, ya);
+    cpose__sdp_y(e4, e3, yb);
+    double d1 = 0.0, d2 = 0.0, di = 0.0;
+    for (int i = 0; i < 30; ++i) {
+        double s1 = 0.0, s2 = 0.0;
+        for (int k = 0; k < 30; ++k) { s1 += fr->T[30 * i + k] * ya[k]; s2 += fr->T[30 * i + k] * yb[k]; }
+        d1 = fmax(d1, fabs(s1 - y1[i]));
+        d2 = fmax(d2, fabs(s2 - y2[i]));
+        for (int j = 0; j < 30; ++j) {
+            double s = 0.0;
+            for (int k = 0; k < 30; ++k) s += fr->Ti[30 * i + k] * fr->T[30 * k + j];
+            di = fmax(di, fabs(s - (i == j)));
+        }
+    }
+    ck_assert_double_lt(d1, 1e-14);
+    ck_assert_double_lt(d2, 1e-14);
+    ck_assert_double_lt(di, 1e-13);
+    ck_assert_int_eq(fr->m, 208); /* 406 block pairs - 198 block classes */
+}
+
+static void twisted_pair(const double R[9], const double t[3], double y1[30], double y2[30], double r[4])
+{
+    double Rt[9], T[9], r2[4];
+    cpose__sdp_quat_from_rot(R, r);
+    cpose__sdp_y(r, t, y1);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) T[3 * i + j] = 2 * t[i] * t[j] - (i == j);
+    cpose_mat3_mul(T, R, Rt);
+    cpose__sdp_quat_from_rot(Rt, r2);
+    cpose__sdp_y(r2, t, y2);
+}
+
+/* Z = P + eta Q - eta S on random feasible points: equals eta(y) - eta* (Q a zero polynomial), >= 0. */
+static void check_certificate_points(tu_rng *g, const double P[900], const double Q[900], double eta)
+{
+    for (int k = 0; k < 50; ++k) {
+        double rr[4], tt[3], y[30], Z[900];
+        rand_quat(g, rr);
+        tu_unit3(g, tt);
+        cpose__sdp_y(rr, tt, y);
+        for (int i = 0; i < 900; ++i) Z[i] = P[i] + eta * Q[i];
+        for (int i = 0; i < 30; ++i) Z[31 * i] -= eta * cpose__sdp_S_diag[i];
+        double lhs = cpose__sdp_quad(Z, y), rhs = cpose__sdp_quad(P, y) - eta;
+        ck_assert_double_lt(fabs(lhs - rhs), 1e-10);
+        ck_assert_double_ge(rhs, -1e-9);
+    }
+}
+
+START_TEST(test_frame_known)
+{
+    /* the known problem (minimum 1 at +-E0): first-order and second-order certificates in the frame */
     tu_rng g;
     tu_seed(&g, 604);
     for (int trial = 0; trial < 5; ++trial) {
-        double R0[9], t0[3], P[900], y1[30], y2[30], r[4], Q[900], Rt[9], T[9];
+        double R0[9], t0[3], P[900], y1[30], y2[30], r[4], Q[900], D[784], D0[784];
         tu_rotation(&g, R0);
         tu_unit3(&g, t0);
         known_problem(R0, t0, 0.5, P);
-        cpose__sdp_quat_from_rot(R0, r);
-        cpose__sdp_y(r, t0, y1);
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) T[3 * i + j] = 2 * t0[i] * t0[j] - (i == j);
-        cpose_mat3_mul(T, R0, Rt);
-        cpose__sdp_quat_from_rot(Rt, r);
-        cpose__sdp_y(r, t0, y2);
+        twisted_pair(R0, t0, y1, y2, r);
         double eta = cpose__sdp_quad(P, y1);
         ck_assert_double_lt(fabs(eta - 1.0), 1e-13);           /* 2 - 2 c */
         ck_assert_double_lt(fabs(cpose__sdp_quad(P, y2) - 1.0), 1e-13);
-        cpose__sdp_cert cert, cdr;
-        ck_assert_int_eq(cpose__sdp_fast_cert(P, y1, y2, eta, 1e-9, 300, 1, Q, &cdr), CPOSE_OK);
-        ck_assert_double_ge(cdr.lambda_min, -1e-9); /* Douglas-Rachford variant */
-        ck_assert_int_eq(cpose__sdp_fast_cert(P, y1, y2, eta, 1e-9, 300, 0, Q, &cert), CPOSE_OK);
+        cpose__sdp_frame fr;
+        ck_assert_int_eq(cpose__sdp_frame_init(P, r, t0, eta, &kCore, &fr, D0), CPOSE_OK);
+        check_frame_maps(&fr, y1, y2);
+        /* D0 is admissible: projecting again changes nothing */
+        memcpy(D, D0, sizeof D);
+        cpose__sdp_frame_project(&fr, D);
+        ck_assert_double_lt(tu_max_abs_diff(D, D0, 784), 1e-13);
+        cpose__sdp_cert cert;
+        int it = 0;
+        ck_assert_int_eq(cpose__sdp_frame_ap(&fr, 1e-4, 300, D, &it), 1);
+        ck_assert_int_eq(cpose__sdp_frame_certificate(&fr, D, Q, &cert), CPOSE_OK);
         ck_assert_double_ge(cert.lambda_min, -1e-9);
         ck_assert_double_lt(cert.residual, 1e-12);
-        /* rebuild Z = P + eta Q - eta S and check it on random feasible points: eta(y) - eta* >= -tol */
-        for (int k = 0; k < 50; ++k) {
-            double rr[4], tt[3], y[30], Z[900];
-            rand_quat(&g, rr);
-            tu_unit3(&g, tt);
-            cpose__sdp_y(rr, tt, y);
-            for (int i = 0; i < 900; ++i) Z[i] = P[i] + eta * Q[i];
-            for (int i = 0; i < 30; ++i) Z[31 * i] -= eta * cpose__sdp_S_diag[i];
-            double lhs = cpose__sdp_quad(Z, y), rhs = cpose__sdp_quad(P, y) - eta;
-            ck_assert_double_lt(fabs(lhs - rhs), 1e-10); /* Q is a zero polynomial */
-            ck_assert_double_ge(rhs, -1e-9);
-        }
+        check_certificate_points(&g, P, Q, eta);
+        memcpy(D, D0, sizeof D);
+        ck_assert_int_eq(cpose__sdp_frame_newton(&fr, 1e-6, 100, D, &it), 1);
+        ck_assert_int_gt(it, 0);
+        ck_assert_int_eq(cpose__sdp_frame_certificate(&fr, D, Q, &cert), CPOSE_OK);
+        ck_assert_double_ge(cert.lambda_min, -1e-9);
+        ck_assert_double_lt(cert.residual, 1e-12);
+        check_certificate_points(&g, P, Q, eta);
+        /* at a point that is not a minimiser there is no certificate: Newton must not claim one */
+        double Rb[9], tb[3], yb1[30], yb2[30], rb[4];
+        tu_rotation(&g, Rb);
+        tu_unit3(&g, tb);
+        twisted_pair(Rb, tb, yb1, yb2, rb);
+        double etab = cpose__sdp_quad(P, yb1);
+        ck_assert_int_eq(cpose__sdp_frame_init(P, rb, tb, etab, &kCore, &fr, D), CPOSE_OK);
+        int okb = cpose__sdp_frame_newton(&fr, 1e-6, 100, D, &it);
+        ck_assert_int_ge(cpose__sdp_frame_certificate(&fr, D, Q, &cert), 0);
+        double gap = -fmin(0.0, cert.lambda_min) + cert.residual;
+        printf("frame: wrong point eta %.3f: newton %d, lambda_min %.3e, residual %.3e\n", etab, okb,
+               cert.lambda_min, cert.residual);
+        ck_assert_double_gt(gap, 1e-3);
     }
+}
+END_TEST
+
+/* cpose__sdp_eig_below against the full decomposition (cpose_sym_eig): Gaussian matrices, graded
+ * spectra like the certificate's (1e-2 .. 1e8 with a few negative), and clusters / exact ties. */
+START_TEST(test_eig_below)
+{
+    tu_rng g;
+    tu_seed(&g, 611);
+    tu_worst ww = {"eig_below: |w - w_ref| / |A|", 0, 0}, wr = {"eig_below: |A v - w v| / |A|", 0, 0};
+    tu_worst wo = {"eig_below: |V^T V - I|", 0, 0}, wp = {"eig_below: projector diff x gap / |A|", 0, 0};
+    for (int trial = 0; trial < 300; ++trial) {
+        const int n = 28, kind = trial % 3;
+        double A[784], Qm[784], lam[28], w[28], V[784], wf[28], Vf[784];
+        tu_rand_orth(&g, n, Qm);
+        for (int i = 0; i < n; ++i) {
+            if (kind == 0) lam[i] = tu_normal(&g);
+            else if (kind == 1) lam[i] = (i < 4) ? -tu_range(&g, 1e-3, 10) : pow(10.0, tu_range(&g, -2, 8));
+            else lam[i] = (i < 3) ? -1.0 : (i < 5 ? 0.5 : (i < 8 ? 1e-5 * i : tu_range(&g, 1, 1e6)));
+        }
+        tu_sym_from(Qm, lam, n, A);
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < i; ++j) A[n * j + i] = A[n * i + j];
+        double an = 0.0;
+        for (int i = 0; i < n * n; ++i) an = fmax(an, fabs(A[i]));
+        ck_assert_int_eq(cpose_sym_eig(A, n, wf, Vf), CPOSE_OK);
+        /* thresholds inside a spectral gap (the subspace is then well defined) */
+        double thr = kind == 0 ? 0.5 * (wf[9] + wf[10]) : (kind == 1 ? 1e-4 : 0.75);
+        int kref = 0;
+        while (kref < n && wf[kref] < thr) ++kref;
+        int k = -1;
+        ck_assert_int_eq(cpose__sdp_eig_below(A, n, thr, w, V, &k), CPOSE_OK);
+        ck_assert_int_eq(k, kref);
+        double dmax = 0.0, rmax = 0.0, omax = 0.0, pmax = 0.0;
+        for (int j = 0; j < k; ++j) {
+            dmax = fmax(dmax, fabs(w[j] - wf[j]) / an);
+            for (int i = 0; i < n; ++i) {
+                double s = 0.0;
+                for (int l = 0; l < n; ++l) s += A[n * i + l] * V[n * l + j];
+                rmax = fmax(rmax, fabs(s - w[j] * V[n * i + j]) / an);
+            }
+            for (int q = 0; q <= j; ++q) {
+                double s = 0.0;
+                for (int i = 0; i < n; ++i) s += V[n * i + j] * V[n * i + q];
+                omax = fmax(omax, fabs(s - (q == j)));
+            }
+        }
+        for (int i = 0; i < n; ++i)
+            for (int l = 0; l < n; ++l) {
+                double s = 0.0, sr = 0.0;
+                for (int j = 0; j < k; ++j) { s += V[n * i + j] * V[n * l + j]; sr += Vf[n * i + j] * Vf[n * l + j]; }
+                pmax = fmax(pmax, fabs(s - sr));
+            }
+        tu_worst_update(&ww, dmax);
+        tu_worst_update(&wr, rmax);
+        tu_worst_update(&wo, omax);
+        /* the subspace itself is determined to ~eps |A| / gap (Davis-Kahan): compare in those units */
+        double gapk = (k > 0 && k < n) ? wf[k] - wf[k - 1] : an;
+        tu_worst_update(&wp, pmax * gapk / an);
+    }
+    tu_worst_report(&ww);
+    tu_worst_report(&wr);
+    tu_worst_report(&wo);
+    tu_worst_report(&wp);
+    ck_assert_double_lt(ww.worst, 1e-13);
+    ck_assert_double_lt(wr.worst, 1e-12);
+    ck_assert_double_lt(wo.worst, 1e-10);
+    ck_assert_double_lt(wp.worst, 1e-13);
 }
 END_TEST
 
@@ -301,7 +434,7 @@ START_TEST(test_admm_known)
         /* cold start: X = S^-1 / 30-ish (feasible-ish, not informative) */
         memset(X, 0, sizeof X);
         for (int i = 0; i < 30; ++i) X[31 * i] = 1.0 / (30.0 * cpose__sdp_S_diag[i]);
-        int it = cpose__sdp_admm(P, 1.0, 3000, 1e-10, X, Zs, res);
+        int it = cpose__sdp_admm(P, 1.0, 3000, 1e-10, &kCore, X, Zs, res);
         ck_assert_int_gt(it, 0);
         double obj = 0.0, sx = 0.0;
         for (int i = 0; i < 900; ++i) obj += P[i] * X[i];
@@ -443,6 +576,54 @@ START_TEST(test_noisy_certified_global)
 }
 END_TEST
 
+START_TEST(test_small_n_certified)
+{
+    /* N = 7, 8, 9 (where the first-order search alone stalls on ~1/2 of the instances): every instance
+     * is certified (second-order stage or the search), the bound is below eta at the truth, and the
+     * interior-point path agrees with the first-order one. */
+    tu_rng g;
+    tu_seed(&g, 612);
+    static double x1[3 * NMAX], x2[3 * NMAX];
+    int paths[4] = {0, 0, 0, 0}, uncert = 0;
+    for (int trial = 0; trial < 45; ++trial) {
+        size_t n = 7 + (size_t)(trial % 3);
+        double R[9], t[3];
+        make_scene(&g, n, 2e-3, R, t, x1, x2);
+        cpose_relpose_result res;
+        cpose_sdp_report rep;
+        ck_assert_int_eq(cpose_relpose_sdp(x1, x2, n, NULL, &res, &rep), CPOSE_OK);
+        if (!rep.certified) {
+            /* trial 29 (n = 9): the interior-point stage proves that no dual point exists at eta*
+             * (max tau < 0), also after the multi-start search: most likely a relaxation gap (~4e-5);
+             * the reported bound is still rigorous */
+            printf("small n=%zu trial %d: eta %.6e gap %.3e path %d (uncertified)\n", n, trial, res.cost,
+                   rep.gap, rep.path);
+            ++uncert;
+            ck_assert_double_lt(rep.gap, 1e-3);
+        } else {
+            ck_assert_double_le(rep.gap, 1e-6);
+        }
+        ck_assert_int_ge(rep.path, CPOSE_SDP_PATH_FAST);
+        ck_assert_int_le(rep.path, CPOSE_SDP_PATH_SEARCH);
+        paths[rep.path]++;
+        ck_assert_double_le(rep.lower_bound, eta_direct(x1, x2, n, R, t) * (1 + 1e-9));
+        ck_assert_double_le(rep.lower_bound, res.cost * (1 + 1e-12));
+        if (trial % 5 == 0) {
+            cpose_sdp_options o = {0.0, 0, 1, 0};
+            cpose_relpose_result rf;
+            cpose_sdp_report rpf;
+            ck_assert_int_eq(cpose_relpose_sdp(x1, x2, n, &o, &rf, &rpf), CPOSE_OK);
+            ck_assert_int_ne(rpf.path, CPOSE_SDP_PATH_FAST);
+            ck_assert_int_eq(rpf.certified, rep.certified);
+            ck_assert_double_lt(fabs(rf.cost - res.cost), 2e-6 * res.cost);
+        }
+    }
+    printf("small n: paths fast/full/search %d/%d/%d, uncertified %d / 45\n", paths[1], paths[2], paths[3], uncert);
+    ck_assert_int_le(uncert, 1); /* >= 97.8 %: the target is 99 % over 100 per N */
+    ck_assert_int_gt(paths[CPOSE_SDP_PATH_FULL], 0); /* the second-order stage is exercised */
+}
+END_TEST
+
 START_TEST(test_bad_input)
 {
     tu_rng g;
@@ -553,11 +734,13 @@ static Suite *suite(void)
     tcase_add_test(tc, test_tables_polynomials);
     tcase_add_test(tc, test_P_is_eta);
     tcase_add_test(tc, test_projections);
-    tcase_add_test(tc, test_fast_cert_known);
+    tcase_add_test(tc, test_frame_known);
+    tcase_add_test(tc, test_eig_below);
     tcase_add_test(tc, test_admm_known);
     tcase_add_test(tc, test_extract_rank2);
     tcase_add_test(tc, test_noise_free_certified);
     tcase_add_test(tc, test_noisy_certified_global);
+    tcase_add_test(tc, test_small_n_certified);
     tcase_add_test(tc, test_bad_input);
     tcase_add_test(tc, test_degenerate_classes);
     suite_add_tcase(s, tc);

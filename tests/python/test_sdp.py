@@ -70,8 +70,10 @@ def reference_model():
 L_REF, S_REF, QB_REF = reference_model()
 
 
-def reference_bound(x1, x2, scale):
-    """max s s.t. P/scale - s S + Q(alpha) >= 0, congruence-scaled by (P/scale + S)^(-1/2) for Clarabel."""
+def clarabel_bound(x1, x2, scale):
+    """max s s.t. P/scale - s S + Q(alpha) >= 0, congruence-scaled by (P/scale + S)^(-1/2) for Clarabel;
+    returns the rigorous bound rebuilt from Clarabel's multipliers, (s + min(0, lambda_min(Z))) scale
+    (|y| <= 1 and y^T S y = 1 on the constraint set), not Clarabel's value itself."""
     A = np.einsum("ni,nj->nij", x2, x1).reshape(-1, 9)
     P = L_REF.T @ (A.T @ A) @ L_REF / scale
     w, V = np.linalg.eigh(P + S_REF)
@@ -86,7 +88,17 @@ def reference_bound(x1, x2, scale):
         prob.solve(solver=cp.CLARABEL, tol_gap_abs=1e-11, tol_gap_rel=1e-11, tol_feas=1e-11,
                    tol_ktratio=1e-9, max_iter=100)
     assert prob.status in ("optimal", "optimal_inaccurate")
-    return float(s.value) * scale
+    Zr = P - float(s.value) * S_REF + np.einsum("k,kij->ij", a.value, QB_REF)
+    return (float(s.value) + min(0.0, float(np.linalg.eigvalsh((Zr + Zr.T) / 2)[0]))) * scale
+
+
+def reference_bound(x1, x2, eta):
+    """Best rigorous Clarabel bound over the scalings eta and 10 eta (Clarabel's accuracy at min eta ~1e-7
+    depends on the scaling; a rigorous bound never exceeds min eta, so the max is still a bound)."""
+    ref = clarabel_bound(x1, x2, eta)
+    if ref < eta * (1 - 1e-6):
+        ref = max(ref, clarabel_bound(x1, x2, 10 * eta))
+    return ref
 
 
 def scene(rng, n, noise_px=1.0):
@@ -139,11 +151,16 @@ def test_reference_model_is_the_papers_polynomial():
         assert np.max(np.abs(np.einsum("kij,i,j->k", QB_REF, y, y))) < 1e-15
 
 
-@pytest.mark.parametrize("n,seed", [(8, 11), (12, 12), (12, 13), (100, 14)])
-def test_sdp_matches_clarabel_reference(n, seed):
+# (7, 21): certified by the interior-point stage; (7, 22): EMMG stops in a local minimum, the search
+# finds the global one; the others by the first-order search
+@pytest.mark.parametrize("n,seed,path", [(7, 21, "full"), (7, 22, "search"), (8, 11, None), (12, 12, None),
+                                         (100, 14, None)])
+def test_sdp_matches_clarabel_reference(n, seed, path):
     rng = np.random.default_rng(seed)
     x1, x2, Rg, tg = scene(rng, n)
     res = cpose.relpose_sdp(x1, x2)
+    if path is not None:
+        assert res.path == path
     assert isinstance(res, cpose.SdpRelativePose)
     assert res.cost == pytest.approx(eta(x1, x2, res.R, res.t), rel=1e-9)
     assert np.allclose(res.R @ res.R.T, np.eye(3), atol=1e-12) and np.linalg.det(res.R) > 0
@@ -152,10 +169,11 @@ def test_sdp_matches_clarabel_reference(n, seed):
     # reference's own accuracy), and cpose's rigorous bound cannot exceed cpose's eta
     assert res.cost >= ref * (1 - 1e-6)
     assert res.lower_bound <= res.cost * (1 + 1e-12)
-    if res.certified:
-        assert res.gap <= 1e-6
-        assert res.cost == pytest.approx(ref, rel=2e-6)   # the global optimum, as the reference says
-        assert res.lower_bound <= ref * (1 + 1e-6)
+    assert res.certified  # small N included: the interior-point stage certifies where projections stall
+    assert res.gap <= 1e-6
+    assert res.cost == pytest.approx(ref, rel=2e-6)   # the global optimum, as the reference says
+    assert ref <= res.cost * (1 + 1e-9)               # both bounds are rigorous
+    assert res.lower_bound <= res.cost * (1 + 1e-12)
     # the bound holds at random poses and at the truth
     for _ in range(200):
         q = rng.normal(size=4)

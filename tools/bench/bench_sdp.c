@@ -4,8 +4,9 @@
  *
  *   build-sdp/bench_sdp [--trials T] [--n N]... [--no-full]   (default T = 100, N = 12 and 1000)
  *
- * Times are the thread's CPU time. Prints per N: median time of the default call, of full_sdp = 1, the fraction certified and the
- * path histogram. The machine is shared: quote medians (or callgrind instruction counts). */
+ * Times are the thread's CPU time. Prints per N: median time of the default call (and of its answers
+ * from the fast path and from the interior-point certificate), of full_sdp = 1, the fraction
+ * certified and the path histogram. The machine is shared: quote medians (or callgrind instruction counts). */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
@@ -122,8 +123,8 @@ int main(int argc, char **argv)
         int n = ns[a];
         if (n < 7 || n > 1000) continue;
         rng_t g = {12345u + (unsigned)n};
-        int cert = 0, certF = 0, paths[4] = {0, 0, 0, 0}, fastn = 0;
-        double fast_only[10000];
+        int cert = 0, certF = 0, paths[4] = {0, 0, 0, 0}, fastn = 0, fulln = 0;
+        static double fast_only[10000], full_only[10000];
         for (int k = 0; k < trials && k < 10000; ++k) {
             config(&g, n, x1, x2);
             cpose_relpose_result res;
@@ -136,6 +137,7 @@ int main(int argc, char **argv)
                 cert += rep.certified;
                 if (rep.path >= 0 && rep.path < 4) paths[rep.path]++;
                 if (rep.path == CPOSE_SDP_PATH_FAST) fast_only[fastn++] = tf[k];
+                if (rep.path == CPOSE_SDP_PATH_FULL) full_only[fulln++] = tf[k];
             }
             tF[k] = 0.0;
             if (no_full) continue;
@@ -149,10 +151,13 @@ int main(int argc, char **argv)
         qsort(tf, (size_t)T, sizeof(double), cmp);
         qsort(tF, (size_t)T, sizeof(double), cmp);
         qsort(fast_only, (size_t)fastn, sizeof(double), cmp);
-        printf("N=%4d trials=%d  default: median %.3f ms (fast-path answers: median %.3f ms, %d)  "
-               "certified %.1f%%  paths fast/full/search %d/%d/%d\n", n, T, 1e3 * tf[T / 2],
-               fastn ? 1e3 * fast_only[fastn / 2] : 0.0, fastn, 100.0 * cert / T, paths[1], paths[2], paths[3]);
-        printf("N=%4d full_sdp=1: median %.3f ms  certified %.1f%%\n", n, 1e3 * tF[T / 2], 100.0 * certF / T);
+        qsort(full_only, (size_t)fulln, sizeof(double), cmp);
+        printf("N=%4d trials=%d  default: median %.3f ms, max %.1f ms (fast-path answers: median %.3f ms, %d; "
+               "interior-point answers: median %.2f ms, %d)  certified %.1f%%  paths fast/full/search %d/%d/%d\n",
+               n, T, 1e3 * tf[T / 2], 1e3 * tf[T - 1], fastn ? 1e3 * fast_only[fastn / 2] : 0.0, fastn,
+               fulln ? 1e3 * full_only[fulln / 2] : 0.0, fulln, 100.0 * cert / T, paths[1], paths[2], paths[3]);
+        if (!no_full)
+            printf("N=%4d full_sdp=1: median %.3f ms  certified %.1f%%\n", n, 1e3 * tF[T / 2], 100.0 * certF / T);
     }
     return 0;
 }

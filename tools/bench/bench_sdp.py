@@ -28,6 +28,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "binding
 import cpose  # noqa: E402
 import bench_relpose as br  # noqa: E402  (scene generator, errors, paper values)
 import vgg_data  # noqa: E402
+from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 import cvxpy as cp  # noqa: E402
 
@@ -88,13 +89,16 @@ def _problem():
         Bt = cp.Parameter((900, 255))
         a, s = cp.Variable(255), cp.Variable()
         Z = Pt - s * St + cp.reshape(Bt @ a, (30, 30), order="C")
-        _PROB.update(prob=cp.Problem(cp.Maximize(s), [(Z + Z.T) / 2 >> 0]), Pt=Pt, St=St, Bt=Bt, s=s)
+        _PROB.update(prob=cp.Problem(cp.Maximize(s), [(Z + Z.T) / 2 >> 0]), Pt=Pt, St=St, Bt=Bt, s=s, a=a)
     return _PROB
 
 
-def reference(x1, x2, scale):
+def _clarabel(x1, x2, scale):
     """Clarabel on max s s.t. P/scale - s S + Q(alpha) >= 0, congruence-scaled by (P/scale + S)^(-1/2)
-    (without it Clarabel fails or is off by ~1e-2: min eta is ~1e-8 of lambda_max(P))."""
+    (without it Clarabel fails or is off by ~1e-2: min eta is ~1e-8 of lambda_max(P)). Returns Clarabel's
+    value and the rigorous bound rebuilt from its multipliers (the issue's rule: Z = P/scale - s S +
+    Q(alpha), s_cert = s + min(0, lambda_min(Z)), valid as |y| <= 1 and y^T S y = 1 on the constraint
+    set), both times scale, its solve time and iterations."""
     A = np.einsum("ni,nj->nij", x2, x1).reshape(-1, 9)
     P = L_REF.T @ (A.T @ A) @ L_REF / scale
     w, V = np.linalg.eigh(P + S_REF)
@@ -104,6 +108,7 @@ def reference(x1, x2, scale):
     pr["St"].value = (T @ S_REF @ T + (T @ S_REF @ T).T) / 2
     pr["Bt"].value = np.einsum("ij,kjl,lm->kim", T, QB_REF, T).reshape(255, 900).T
     prob = pr["prob"]
+    nan = float("nan")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:  # tight tolerances first (the comparison is at 1e-6 relative), defaults if that fails
@@ -115,8 +120,34 @@ def reference(x1, x2, scale):
             try:
                 prob.solve(solver=cp.CLARABEL)
             except cp.error.SolverError:
-                return float("nan"), float("nan"), 0
-    return float(pr["s"].value) * scale, float(prob.solver_stats.solve_time), int(prob.solver_stats.num_iters or 0)
+                return nan, nan, nan, 0
+    s, a = pr["s"].value, pr["a"].value
+    if s is None or a is None:
+        return nan, nan, float(prob.solver_stats.solve_time or nan), 0
+    Z = P - float(s) * S_REF + np.einsum("k,kij->ij", a, QB_REF)
+    lam = float(np.linalg.eigvalsh((Z + Z.T) / 2)[0])
+    return (float(s) * scale, (float(s) + min(0.0, lam)) * scale, float(prob.solver_stats.solve_time),
+            int(prob.solver_stats.num_iters or 0))
+
+
+def reference(x1, x2, eta, tol=1e-6):
+    """The reference lower bound: the best rigorous bound from Clarabel's multipliers over up to three
+    scalings of the LMI (eta, 10 eta, trace C), the later ones only when the first is not within tol of
+    eta (a rigorous bound never exceeds min eta, so retrying can only tighten it, never fake agreement).
+    Returns (bound, Clarabel's own value at the first scaling, first solve time, first iterations,
+    number of solves)."""
+    A = np.einsum("ni,nj->nij", x2, x1).reshape(-1, 9)
+    best, first = -np.inf, None
+    scales = (eta, 10.0 * eta, float(np.trace(A.T @ A)))
+    for j, scale in enumerate(scales):
+        raw, cert, t, it = _clarabel(x1, x2, scale)
+        if first is None:
+            first = (raw, t, it)
+        if cert == cert:  # not NaN
+            best = max(best, cert)
+        if best >= eta * (1 - tol):
+            break
+    return (best if np.isfinite(best) else float("nan")), first[0], first[1], first[2], j + 1
 
 
 def run_synthetic(trials, big_trials, seed):
@@ -125,14 +156,16 @@ def run_synthetic(trials, big_trials, seed):
     for N in (7, 8, 9, 12, 100, 1000):
         T = trials if N <= 12 else big_trials
         rows, errs = [], {"LIN": [], "EMMG": [], "SDP": []}
-        for k in range(T):
+        for k in progress(range(T), f"SDP + Clarabel N={N}"):
             x1, x2, Rg, tg = br.config(rng, N)
             t0 = time.perf_counter()
             r = cpose.relpose_sdp(x1, x2)
             dt = time.perf_counter() - t0
-            ref, ref_t, ref_it = reference(x1, x2, r.cost)
+            ref, ref_raw, ref_t, ref_it, ref_n = reference(x1, x2, r.cost)
             rel = r.cost / ref - 1 if ref > 0 else float("nan")
-            rows.append(dict(k=k, cost=r.cost, ref=ref, rel=rel, lower=r.lower_bound, gap=r.gap,
+            rel_raw = r.cost / ref_raw - 1 if ref_raw > 0 else float("nan")
+            rows.append(dict(k=k, cost=r.cost, ref=ref, rel=rel, ref_raw=ref_raw, rel_raw=rel_raw,
+                             ref_solves=ref_n, lower=r.lower_bound, gap=r.gap,
                              certified=bool(r.certified), path=r.path, time_ms=1e3 * dt,
                              ref_time_ms=1e3 * ref_t, ref_iters=ref_it))
             if N <= 12:
@@ -146,6 +179,8 @@ def run_synthetic(trials, big_trials, seed):
         within = [abs(w["rel"]) <= 1e-6 for w in rows]
         cert = [w["certified"] for w in rows]
         res = dict(trials=T, within_1e6=float(np.mean(within)), certified=float(np.mean(cert)),
+                   within_1e6_raw=float(np.mean([abs(w["rel_raw"]) <= 1e-6 for w in rows])),
+                   time_ratio_median=float(np.nanmedian([w["ref_time_ms"] / w["time_ms"] for w in rows])),
                    paths={p: sum(w["path"] == p for w in rows) for p in ("fast", "full", "search")},
                    time_ms_median=float(np.median([w["time_ms"] for w in rows])),
                    time_ms_median_fast=float(np.median([w["time_ms"] for w in rows if w["path"] == "fast"] or [np.nan])),
@@ -159,12 +194,14 @@ def run_synthetic(trials, big_trials, seed):
                 res[name] = dict(er_mean=float(v[:, 0].mean()), er_median=float(np.median(v[:, 0])),
                                  et_mean=float(v[:, 1].mean()), et_median=float(np.median(v[:, 1])))
         out[N] = res
-        print(f"N={N:4d} T={T}: within 1e-6 of Clarabel {100 * res['within_1e6']:.1f}%  certified "
+        print(f"N={N:4d} T={T}: within 1e-6 of Clarabel {100 * res['within_1e6']:.1f}% (rigorous reference; "
+              f"of Clarabel's own value at the first scaling {100 * res['within_1e6_raw']:.1f}%)  certified "
               f"{100 * res['certified']:.1f}%  paths {res['paths']}  median {res['time_ms_median']:.2f} ms/call "
-              f"(Python)  Clarabel {res['ref_time_ms_median']:.0f} ms, {res['ref_iters_median']:.0f} it", flush=True)
+              f"(Python)  Clarabel {res['ref_time_ms_median']:.0f} ms, {res['ref_iters_median']:.0f} it "
+              f"(median time ratio Clarabel / cpose {res['time_ratio_median']:.0f}x)", flush=True)
         for w in res["failing"]:
-            print(f"    fail k={w['k']}: eta/ref-1 = {w['rel']:+.2e}  gap {w['gap']:.2e}  path {w['path']}  "
-                  f"certified {w['certified']}")
+            print(f"    fail k={w['k']}: eta/ref-1 = {w['rel']:+.2e} (Clarabel's value: {w['rel_raw']:+.2e}, "
+                  f"{w['ref_solves']} solves)  gap {w['gap']:.2e}  path {w['path']}  certified {w['certified']}")
     return out
 
 

@@ -2,7 +2,8 @@
 
 `relpose_sdp(x1, x2)` (or `relative_pose(x1, x2, method="sdp")`) returns an `SdpRelativePose`: the
 `RelativePose` fields plus `lower_bound` (rigorous lower bound s_cert on min eta), `gap`
-((eta - s_cert) / eta), `certified` (gap <= gap_tol), `path` ("fast", "full" or "search"),
+((eta - s_cert) / eta), `certified` (gap <= gap_tol), `path` ("fast": first-order certificate,
+"full": the interior-point certificate, "search": a better minimum found by the multi-start search),
 `iterations`, and the residuals of the certificate.
 """
 import numpy as np
