@@ -100,7 +100,8 @@ valgrind)
     [ "$CAP" != 0 ] && to=(timeout -k 5 -s TERM "$CAP")
     # memcheck errors exit with 99 (the suite's own failures exit with 1); CK_FORK=no: one process.
     local t0=$SECONDS
-    CK_FORK=no CPOSE_SOURCE_DIR="$ROOT" CPOSE_TEST_TRIALS_SCALE="$VG_SCALE" CPOSE_THREAD_CALLS="$VG_THREAD_CALLS" \
+    # OPENBLAS_NUM_THREADS=1: the LAPACKE oracle's worker threads only slow memcheck down
+    CK_FORK=no OPENBLAS_NUM_THREADS=1 CPOSE_SOURCE_DIR="$ROOT" CPOSE_TEST_TRIALS_SCALE="$VG_SCALE" CPOSE_THREAD_CALLS="$VG_THREAD_CALLS" \
       "${to[@]}" valgrind --tool=memcheck --error-exitcode=99 --exit-on-first-error=yes \
       --track-origins=yes --leak-check=full --errors-for-leak-kinds=definite --show-leak-kinds=definite \
       "$exe" >"$log" 2>&1
@@ -114,17 +115,17 @@ valgrind)
     esac
   }
   vg_fail=0
-  exes=$(find "$VB/tests" -maxdepth 1 -type f -executable -name 'test_*' | sort)
-  # two at a time
-  set -- $exes
-  while [ $# -gt 0 ]; do
-    vg_one "$1" & p1=$!
-    p2=""
-    if [ $# -gt 1 ]; then vg_one "$2" & p2=$!; fi
-    wait $p1 || vg_fail=1
-    [ -n "$p2" ] && { wait $p2 || vg_fail=1; }
-    shift; [ $# -gt 0 ] && shift
+  # The slowest under memcheck first, then the rest, JOBS at a time as slots free up (the stage takes
+  # about max(longest, total / JOBS)).
+  exes=$( { for h in test_sdp test_sdp_lapacke test_gp3p test_homography; do [ -x "$VB/tests/$h" ] && echo "$VB/tests/$h"; done
+            find "$VB/tests" -maxdepth 1 -type f -executable -name 'test_*' | sort; } | awk '!seen[$0]++')
+  running=0
+  for exe in $exes; do
+    if [ "$running" -ge "$JOBS" ]; then wait -n || vg_fail=1; running=$((running - 1)); fi
+    vg_one "$exe" &
+    running=$((running + 1))
   done
+  while [ "$running" -gt 0 ]; do wait -n || vg_fail=1; running=$((running - 1)); done
   [ $vg_fail -ne 0 ] && failed=$((failed + 1))
   stamp
   ;;
