@@ -14,9 +14,9 @@
  *    the same isometric (a, b, c), F1..F4 never formed), step 3 by the octic (quadrics_octic.c, roots
  *    polished to rounding there), step 4 directly on the known plane from the three camera points
  *    H p_i (R e = H e / lambda for in-plane directions, closed-form Procrustes, as
- *    cpose_homography_decompose_known_plane does from H). 10x fewer instructions than PEP14
- *    (13.5k vs 145k), the same solution sets, the same failures (0 in 1e5); median rotation error
- *    1.05e-15 against 9.2e-16 for PEP14, the difference being PEP14's polish of every pose
+ *    cpose_homography_decompose_known_plane does from H). 11x fewer instructions than PEP14
+ *    (12.6k vs 144k), the same solution sets, the same failures (0 in 1e5); median rotation error
+ *    1.06e-15 against 9.2e-16 for PEP14, the difference being PEP14's polish of every pose
  *    (CPOSE_GP3P_POLISH here; tools/bench/results/gp3p.md). Option bits that change the route
  *    (SVD null space, Ma's step 4) take the generic gp3p_solve with the octic.
  *
@@ -140,6 +140,14 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
         double du[3] = { d[0] * rd, d[1] * rd, d[2] * rd };
         double mu[3] = { m[0] * rd, m[1] * rd, m[2] * rd };
         double mn = sqrt(cpose__vec3_dot(mu, mu));
+        if (!isfinite(mn)) {
+            /* |m| beyond sqrt(DBL_MAX): the squares overflowed, and an infinite |m| would let any
+             * d.m pass the Plücker test below (fuzz: m = (-1e300, ..) along d = (5e125, ..) was
+             * accepted, its parallel part projected away, and the pose was off that line by 100 %) */
+            const double mx = GP3P_MAX(fabs(mu[0]), GP3P_MAX(fabs(mu[1]), fabs(mu[2])));
+            const double a0 = mu[0] / mx, a1 = mu[1] / mx, a2 = mu[2] / mx;
+            mn = mx * sqrt(a0 * a0 + a1 * a1 + a2 * a2);
+        }
         double dm = cpose__vec3_dot(du, mu);
         if (!(fabs(dm) <= GP3P_PLUCKER * GP3P_MAX(mn, f->s))) return CPOSE_ERR_DEGENERATE;
         for (int k = 0; k < 3; ++k) {
@@ -168,9 +176,10 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
             cpose__vec3_cross(d, f->m + 3 * i, x0);
             for (int r = 0; r < 3; ++r) {
                 b[r] += x0[r];
-                for (int q = 0; q < 3; ++q) S[3 * r + q] -= d[r] * d[q];
+                for (int q = r; q < 3; ++q) S[3 * r + q] -= d[r] * d[q]; /* upper triangle */
             }
         }
+        S[3] = S[1], S[6] = S[2], S[7] = S[5];
         /* S o = b by Cramer's rule on the symmetric S (entries <= 3); a nearly singular S (directions
          * nearly parallel: |det| <= 8 eps max|S|^3, the threshold of cpose_mat3_inv) falls back to the
          * centroid of the feet */
@@ -179,8 +188,9 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
         cpose__vec3_cross(S + 6, S, c1);
         cpose__vec3_cross(S, S + 3, c2);
         const double det = cpose__vec3_dot(S, c0);
-        double sm = 0.0;
-        for (int e = 0; e < 9; ++e) sm = GP3P_MAX(sm, fabs(S[e]));
+        /* max |S_ij| is on the diagonal: S = sum_i (I - d_i d_i^T) is positive semidefinite, so
+         * |S_ij| <= sqrt(S_ii S_jj) (to rounding), and S_ii >= 0 */
+        const double sm = GP3P_MAX(fabs(S[0]), GP3P_MAX(fabs(S[4]), fabs(S[8])));
         if (fabs(det) > 8.0 * DBL_EPSILON * sm * sm * sm) {
             const double rdet = 1.0 / det; /* S^-1 = [c0 c1 c2] / det (S symmetric) */
             for (int r = 0; r < 3; ++r) f->o[r] = (c0[r] * b[0] + c1[r] * b[1] + c2[r] * b[2]) * rdet;
@@ -724,45 +734,50 @@ static int gp3p_fast(const double pw[9], const double dirs[9], const double moms
                 continue;
         }
         cpose__vec3_cross(r1, r2, r3);
-        double R[9], t[3];
+        /* R and t' are built in the next output slot, which counts only once count is incremented */
+        cpose_pose *const po = poses + count;
+        double *const R = po->R, t[3];
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) R[3 * i + j] = r1[i] * e1[j] + r2[i] * e2[j] + r3[i] * n[j];
         for (int c = 0; c < 3; ++c) t[c] = cb[c] * rlam - r3[c];
         double depth;
         double res = incidence_residual(&f, R, t, &depth);
-        if (polish == 2 || (polish == 1 && (!(res <= GP3P_REFINE_ABOVE) || depth > GP3P_FAR)))
+        /* t' + R n: H n / lambda by construction (R n = r3), unless the pose polish moved the pose */
+        double tRn[3] = { cb[0] * rlam, cb[1] * rlam, cb[2] * rlam };
+        if (polish == 2 || (polish == 1 && (!(res <= GP3P_REFINE_ABOVE) || depth > GP3P_FAR))) {
             res = refine_pose(&f, R, t, res);
+            double Rn[3];
+            cpose__mat3_vec(R, n, Rn);
+            for (int c = 0; c < 3; ++c) tRn[c] = t[c] + Rn[c];
+        }
         if (!(res <= GP3P_INC_TOL)) continue;
         /* back to the caller's frames: (p_c - o) / s = R ((p - c) / s + n) + t' */
-        cpose_pose out;
-        double Rc[3], Rn[3];
+        double Rc[3];
         cpose__mat3_vec(R, f.c, Rc);
-        cpose__mat3_vec(R, n, Rn);
-        for (int e = 0; e < 9; ++e) out.R[e] = R[e];
-        for (int c = 0; c < 3; ++c) out.t[c] = f.o[c] - Rc[c] + f.s * (t[c] + Rn[c]);
-        if (!gp3p_finite(out.t, 3)) continue;
+        for (int c = 0; c < 3; ++c) po->t[c] = f.o[c] - Rc[c] + f.s * tRn[c];
+        if (!gp3p_finite(po->t, 3)) continue;
         if (front_only) {
             int ok = 1;
             for (int i = 0; i < 3 && ok; ++i) {
                 double pc[3];
-                cpose__mat3_vec(out.R, pw + 3 * i, pc);
-                for (int c = 0; c < 3; ++c) pc[c] += out.t[c] - origins[3 * i + c];
+                cpose__mat3_vec(po->R, pw + 3 * i, pc);
+                for (int c = 0; c < 3; ++c) pc[c] += po->t[c] - origins[3 * i + c];
                 if (!(cpose__vec3_dot(dirs + 3 * i, pc) > 0.0)) ok = 0;
             }
             if (!ok) continue;
         }
         /* two roots giving the same pose (a near-double root split by rounding): keep one */
         int dup = 0;
-        const double tn = sqrt(cpose__vec3_dot(out.t, out.t));
         for (int q = 0; q < count && !dup; ++q) {
-            if (!(fabs(poses[q].R[0] - out.R[0]) <= 1e-9)) continue; /* the usual case, decided at once */
+            if (!(fabs(poses[q].R[0] - po->R[0]) <= 1e-9)) continue; /* the usual case, decided at once */
+            const double tn = sqrt(cpose__vec3_dot(po->t, po->t));
             double dr = 0.0, dt = 0.0;
-            for (int e = 0; e < 9; ++e) dr = GP3P_MAX(dr, fabs(poses[q].R[e] - out.R[e]));
-            for (int e = 0; e < 3; ++e) dt = GP3P_MAX(dt, fabs(poses[q].t[e] - out.t[e]));
+            for (int e = 0; e < 9; ++e) dr = GP3P_MAX(dr, fabs(poses[q].R[e] - po->R[e]));
+            for (int e = 0; e < 3; ++e) dt = GP3P_MAX(dt, fabs(poses[q].t[e] - po->t[e]));
             if (dr <= 1e-9 && dt <= 1e-9 * (f.s + tn)) dup = 1;
         }
         if (dup) continue;
-        poses[count++] = out;
+        count++;
     }
     return count;
 }
@@ -906,10 +921,12 @@ int cpose_gp3p_rays(const double points_world[9], const double ray_origins[9], c
     if (flags & ~known) return CPOSE_ERR_INVALID_ARG;
     /* the public polish flag is the internal "polish every pose" option */
     if (flags & CPOSE_GP3P_POLISH) flags = (flags & ~(unsigned)CPOSE_GP3P_POLISH) | CPOSE__GP3P_ALWAYS_POLISH;
-    int st = check_args(points_world, ray_origins, ray_dirs, poses);
-    if (st != CPOSE_OK) return st;
+    if (!points_world || !ray_origins || !ray_dirs || !poses) return CPOSE_ERR_INVALID_ARG;
+    if (!gp3p_finite(points_world, 9) || !gp3p_finite(ray_dirs, 9)) return CPOSE_ERR_NONFINITE;
     double m[9];
     for (int i = 0; i < 3; ++i) cpose__vec3_cross(ray_origins + 3 * i, ray_dirs + 3 * i, m + 3 * i); /* m = o × d */
+    /* with finite directions, a non-finite origin coordinate o_x enters two entries of o × d as a
+     * product with it (o_x d_z, o_x d_y: Inf or NaN even where d_z = 0), so this also checks the origins */
     if (!gp3p_finite(m, 9)) return CPOSE_ERR_NONFINITE;
     /* the flags are a valid subset of cpose__gp3p_ex's options and every input was checked */
     if ((flags & CPOSE_GP3P_PEP14) && (flags & CPOSE_GP3P_OCTIC)) return CPOSE_ERR_INVALID_ARG;

@@ -90,24 +90,34 @@ OCT_INLINE double horner(const double *c, int n, double x)
 
 /* Scale c[0..n] to max |c_i| = 1 (a positive factor: roots and signs unchanged); trims leading
  * coefficients that are exactly zero. Returns the factor (0 for the zero polynomial). */
-static double normalise_poly(double *c, int *n)
+OCT_INLINE double normalise_poly_n(double *c, int *n, int nc)
 {
     double m = 0.0;
-    for (int i = 0; i <= *n; ++i)
+    for (int i = 0; i <= nc; ++i)
         m = MAXD(m, fabs(c[i]));
     if (m == 0.0 || !isfinite(m))
         return m;
-    for (int i = 0; i <= *n; ++i)
+    for (int i = 0; i <= nc; ++i)
         c[i] /= m;
     while (*n > 0 && c[*n] == 0.0)
         --*n;
     return m;
 }
 
-/* The root of c (degree n) in the bracket [lo, hi] with c(lo) c(hi) < 0: Newton from the regula falsi
+static double normalise_poly(double *c, int *n)
+{
+    /* constant degrees of the generic chain: the loops unroll */
+    if (*n == 8)
+        return normalise_poly_n(c, n, 8);
+    if (*n == 7)
+        return normalise_poly_n(c, n, 7);
+    return normalise_poly_n(c, n, *n);
+}
+
+/* The root of c (degree n) in the bracket [lo, hi] with c(lo) c(hi) < 0: Halley from the regula falsi
  * point, safeguarded by bisection. Stops when |c(x)| is below the rounding bound of its evaluation,
- * or after a Newton step below 1e-10 relative (quadratic convergence: the new iterate is at
- * rounding level without a further evaluation). */
+ * or after a Halley step below 1e-5 relative (cubic convergence: the new iterate is at rounding
+ * level without a further evaluation). */
 static double bracketed_root(const double *c, int n, double lo, double hi, double flo, double fhi)
 {
     /* start: the regula falsi point pulled a quarter of the way to the midpoint (the secant through
@@ -117,11 +127,12 @@ static double bracketed_root(const double *c, int n, double lo, double hi, doubl
     if (!(x > lo && x < hi))
         x = 0.5 * (lo + hi);
     x = 0.75 * x + 0.125 * (lo + hi);
+    /* rounding bound of the evaluation, 4 eps sum |c_i| |x0|^i at the start point, computed only
+     * once |f| could be below it: the octic (n = 8) is scaled to max |c_i| = 1 and |x0| <= 2, so
+     * the bound is at most 4 eps (2^9 - 1) */
     const double ax = fabs(x);
-    double bnd = fabs(c[n]);
-    for (int i = n - 1; i >= 0; --i)
-        bnd = bnd * ax + fabs(c[i]);
-    bnd *= 4.0 * DBL_EPSILON;
+    const double bcap = n == 8 && ax <= 2.0 ? 4.0 * DBL_EPSILON * 511.0 : HUGE_VAL;
+    double bnd = -1.0;
     for (int it = 0; it < 50; ++it) {
         /* value, derivative and half the second derivative in one Horner pass (unrolled for the
          * generic degree 8) */
@@ -142,8 +153,20 @@ static double bracketed_root(const double *c, int n, double lo, double hi, doubl
                 f = f * x + c[i];
             }
         }
-        if (fabs(f) <= bnd)
-            return x;
+        if (fabs(f) <= bcap) {
+            if (bnd < 0.0) {
+                bnd = fabs(c[n]);
+                if (n == 8) /* unrolled for the generic degree */
+                    bnd = ((((((((bnd * ax + fabs(c[7])) * ax + fabs(c[6])) * ax + fabs(c[5])) * ax + fabs(c[4])) *
+                                  ax + fabs(c[3])) * ax + fabs(c[2])) * ax + fabs(c[1])) * ax + fabs(c[0]));
+                else
+                    for (int i = n - 1; i >= 0; --i)
+                        bnd = bnd * ax + fabs(c[i]);
+                bnd *= 4.0 * DBL_EPSILON;
+            }
+            if (fabs(f) <= bnd)
+                return x;
+        }
         if ((f < 0.0) == (flo < 0.0))
             lo = x;
         else
@@ -156,8 +179,10 @@ static double bracketed_root(const double *c, int n, double lo, double hi, doubl
             xn = 0.5 * (lo + hi); /* the step left the bracket (or f' = 0): bisect */
         const double step = fabs(xn - x);
         x = xn;
-        /* a Halley step below 1e-7 relative leaves an error ~ its cube (simple root): done */
-        if ((inside && step <= 1e-7 * fabs(x)) || step < 1e-300)
+        /* a Halley step below 1e-5 relative leaves an error ~ its cube (~1e-15 for a simple root
+         * apart from the others; the Newton polish of step 4 takes the solution to rounding, and a
+         * cluster, where the cube is too optimistic, is caught there): done */
+        if ((inside && step <= 1e-5 * fabs(x)) || step < 1e-300)
             break;
     }
     return x;
@@ -244,9 +269,10 @@ static void sturm_build(const double *p, int n, sturm_seq *s)
         if (!sturm_step(s, k, s->deg[k - 2], s->deg[k - 1]))
             break;
     }
-    s->regular8 = n == 8 && s->len == 9;
-    for (int k = 0; k < s->len && s->regular8; ++k)
-        s->regular8 = s->deg[k] == 8 - k;
+    int reg = n == 8 && s->len == 9;
+    for (int k = 0; k < 9; ++k) /* constant trip count: unrolled, branch-free */
+        reg &= s->deg[k] == 8 - k;
+    s->regular8 = reg;
 }
 
 /* Sign changes of the sequence at x. Signs are taken from the sign bit, so an exact zero counts as
@@ -294,12 +320,11 @@ static int sturm_count_inf(const sturm_seq *s, int dir)
 {
     if (s->regular8) { /* nonzero leading terms (trimmed in sturm_build), degrees 8 - k */
         int changes = 0;
-        for (int k = 1; k < 9; ++k) {
-            /* adjacent degrees differ by one: at -infinity the (-1)^deg factors flip every pair */
-            const int diff = (s->c[k - 1][9 - k] < 0.0) != (s->c[k][8 - k] < 0.0);
-            changes += dir < 0 ? !diff : diff;
-        }
-        return changes;
+        for (int k = 1; k < 9; ++k) /* a change at +infinity */
+            changes += (s->c[k - 1][9 - k] < 0.0) != (s->c[k][8 - k] < 0.0);
+        /* adjacent degrees differ by one: at -infinity the (-1)^deg factors flip every pair, so the
+         * eight pairs that change there are the ones that do not at +infinity */
+        return dir < 0 ? 8 - changes : changes;
     }
     int changes = 0, prev = 0;
     for (int k = 0; k < s->len; ++k) {
@@ -313,6 +338,17 @@ static int sturm_count_inf(const sturm_seq *s, int dir)
         }
     }
     return changes;
+}
+
+/* Roots beyond the search interval by the counts at its ends (c_lo, c_hi) and at +-infinity: one
+ * pass over the leading terms for both infinities in the generic chain. */
+static int sturm_count_inf_both(const sturm_seq *s, int c_lo, int c_hi)
+{
+    if (s->regular8) {
+        const int pinf = sturm_count_inf(s, 1);
+        return (8 - pinf - c_lo) + (c_hi - pinf);
+    }
+    return (sturm_count_inf(s, -1) - c_lo) + (c_hi - sturm_count_inf(s, 1));
 }
 
 /* Real roots of p (degree n <= 8) in (lo, hi]: Sturm counts isolate them by bisection, bracketed
@@ -398,8 +434,9 @@ OCT_INLINE void quadrics_scale(const oct_quads *q, const double z[3], double S[4
     for (int i = 0; i < 9; ++i)
         for (int j = 0; j < 4; ++j)
             sj[j] += q->akt[i][j] * am[i];
-    for (int j = 0; j < 4; ++j)
-        S[j] = sj[j] > 0.0 ? sj[j] : 1.0;
+    for (int j = 0; j < 4; ++j) /* sj = 0 only where every term vanishes, i.e. at z = 0 with no
+                                  * constant term (a max, which vectorises) */
+        S[j] = MAXD(sj[j], DBL_MIN);
 }
 
 /* Values of the quadrics at z; returns the relative residual max_j |f_j| / S_j. */
@@ -525,19 +562,6 @@ static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[
     if (normalise_poly(p, &np) == 0.0 || !isfinite(p[0]))
         return CPOSE_ERR_DEGENERATE; /* det M identically zero: the system is not zero-dimensional */
     const int o_start = count;
-    int nq = OCT_DEG;
-    for (int i = 0; i <= OCT_DEG; ++i)
-        prev[i] = p[OCT_DEG - i];
-    /* normalise_poly already trimmed p's tiny leading terms, but the reversal keeps all of them */
-    {
-        double m = 0.0;
-        for (int i = 0; i <= OCT_DEG; ++i)
-            m = MAXD(m, fabs(prev[i]));
-        for (int i = 0; i <= OCT_DEG; ++i)
-            prev[i] /= m;
-        while (nq > 0 && prev[nq] == 0.0)
-            --nq;
-    }
     /* Roots with |h| <= 2 on p; the Sturm counts at +-2 and +-infinity tell whether any lie
      * beyond, and only then is the reversal searched (|h| >= 1/0.56; the overlap is merged). */
     double hr[2 * OCT_DEG];
@@ -561,7 +585,20 @@ static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[
      * it is interior (|u| = 0.5 < 0.56). */
     const int outside = nps < np || !(fabs(p_lo) > 1e-10 && fabs(p_hi) > 1e-10)
                             ? 1
-                            : (sturm_count_inf(&sq, -1) - c_lo) + (c_hi - sturm_count_inf(&sq, 1));
+                            : sturm_count_inf_both(&sq, c_lo, c_hi);
+    int nq = OCT_DEG;
+    if (outside > 0) { /* the reversal, only where it is searched */
+        for (int i = 0; i <= OCT_DEG; ++i)
+            prev[i] = p[OCT_DEG - i];
+        /* normalise_poly already trimmed p's tiny leading terms, but the reversal keeps all of them */
+        double m = 0.0;
+        for (int i = 0; i <= OCT_DEG; ++i)
+            m = MAXD(m, fabs(prev[i]));
+        for (int i = 0; i <= OCT_DEG; ++i)
+            prev[i] /= m;
+        while (nq > 0 && prev[nq] == 0.0)
+            --nq;
+    }
     if (outside > 0 && nq > 0) {
         double ur[OCT_DEG];
         sturm_seq sr;
@@ -598,18 +635,30 @@ static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[
         const double t = big ? 1.0 / h : h;
         double M[3][3];
         /* entry degrees of the generated rows (quadrics_octic_generated.c): [[3,2,2],[3,2,2],[4,3,3]];
-         * |h| > 1: every entry times u^4 (a common factor) in the variable u = 1/h */
-#define OCT_E2(c) (big ? (((c)[0] * t + (c)[1]) * t + (c)[2]) * t * t : ((c)[2] * t + (c)[1]) * t + (c)[0])
-#define OCT_E3(c) (big ? ((((c)[0] * t + (c)[1]) * t + (c)[2]) * t + (c)[3]) * t \
-                       : (((c)[3] * t + (c)[2]) * t + (c)[1]) * t + (c)[0])
-#define OCT_E4(c) (big ? (((((c)[0] * t + (c)[1]) * t + (c)[2]) * t + (c)[3]) * t + (c)[4]) \
-                       : ((((c)[4] * t + (c)[3]) * t + (c)[2]) * t + (c)[1]) * t + (c)[0])
-        M[0][0] = OCT_E3(rows[0][0]), M[0][1] = OCT_E2(rows[0][1]), M[0][2] = OCT_E2(rows[0][2]);
-        M[1][0] = OCT_E3(rows[1][0]), M[1][1] = OCT_E2(rows[1][1]), M[1][2] = M[0][1]; /* the same entry */
-        M[2][0] = OCT_E4(rows[2][0]), M[2][1] = OCT_E3(rows[2][1]), M[2][2] = OCT_E3(rows[2][2]);
+         * |h| > 1: every entry times u^4 (a common factor) in the variable u = 1/h (one branch for all
+         * eight entries) */
+#define OCT_E2(c) (((c)[2] * t + (c)[1]) * t + (c)[0])
+#define OCT_E3(c) ((((c)[3] * t + (c)[2]) * t + (c)[1]) * t + (c)[0])
+#define OCT_E4(c) (((((c)[4] * t + (c)[3]) * t + (c)[2]) * t + (c)[1]) * t + (c)[0])
+#define OCT_U2(c) ((((c)[0] * t + (c)[1]) * t + (c)[2]) * t * t)
+#define OCT_U3(c) (((((c)[0] * t + (c)[1]) * t + (c)[2]) * t + (c)[3]) * t)
+#define OCT_U4(c) (((((c)[0] * t + (c)[1]) * t + (c)[2]) * t + (c)[3]) * t + (c)[4])
+        if (big) {
+            M[0][0] = OCT_U3(rows[0][0]), M[0][1] = OCT_U2(rows[0][1]), M[0][2] = OCT_U2(rows[0][2]);
+            M[1][0] = OCT_U3(rows[1][0]), M[1][1] = OCT_U2(rows[1][1]);
+            M[2][0] = OCT_U4(rows[2][0]), M[2][1] = OCT_U3(rows[2][1]), M[2][2] = OCT_U3(rows[2][2]);
+        } else {
+            M[0][0] = OCT_E3(rows[0][0]), M[0][1] = OCT_E2(rows[0][1]), M[0][2] = OCT_E2(rows[0][2]);
+            M[1][0] = OCT_E3(rows[1][0]), M[1][1] = OCT_E2(rows[1][1]);
+            M[2][0] = OCT_E4(rows[2][0]), M[2][1] = OCT_E3(rows[2][1]), M[2][2] = OCT_E3(rows[2][2]);
+        }
+        M[1][2] = M[0][1]; /* the same entry */
 #undef OCT_E2
 #undef OCT_E3
 #undef OCT_E4
+#undef OCT_U2
+#undef OCT_U3
+#undef OCT_U4
         /* kernel: the largest cross product of two rows; sine = its norm / product of the norms */
         double best_n = -1.0, best_s = 0.0, v[3] = {0, 0, 0}, rn[3]; /* squared row norms, sine */
         for (int i = 0; i < 3; ++i)
@@ -700,7 +749,7 @@ static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[
              * solution whose Newton converged to sqrt(eps) from two roots): merge closer than 1e-7
              * relative, keeping the smaller residual */
             int dup = -1;
-            const double zs = MAXD(1.0, MAXD(fabs(z[0]), MAXD(fabs(z[1]), fabs(z[2]))));
+            const double zs = count > 0 ? MAXD(1.0, MAXD(fabs(z[0]), MAXD(fabs(z[1]), fabs(z[2])))) : 1.0;
             for (int o = 0; o < count && dup < 0; ++o)
                 if (fabs(sol[o][0] - z[0]) <= 1e-7 * zs && fabs(sol[o][1] - z[1]) <= 1e-7 * zs &&
                     fabs(sol[o][2] - z[2]) <= 1e-7 * zs)
