@@ -238,6 +238,44 @@ START_TEST(test_gp3p_pep14_singular_status)
 }
 END_TEST
 
+/* gP3P with a moment of -1e300 on a line of direction ~5e125 (fuzz_gp3p, entry gp3p,
+ * regressions/gp3p/gp3p-8e22280aed5e): |m / |d||^2 overflowed to Inf, so the Plücker test d . m = 0
+ * (relative to |m|) passed, the parallel part of m was projected away, and a pose off that line by
+ * 100 % came back with success. Now: a documented error, or poses on all three lines. */
+START_TEST(test_gp3p_overflowing_moment)
+{
+    const double pw[9] = {52, 5.4999856603348683e+125, 5.4999856603348683e+125,
+                          5.4999856603348683e+125, 5.4999856603348683e+125, 1.4079963290457263e+128,
+                          2.0400623205996867e+24, 1.2458993688871959e-205, 5.4999856603348683e+125};
+    const double d[9] = {5.4999856603348683e+125, 3.75, 1.690315173915323e-317,
+                         5.4999856603348683e+125, 5.4999856603348683e+125, 2.3622258539607224e+135,
+                         7.1175030465470268e-38, 2.7234680864278366e+29, 2.9828686326709074e+88};
+    const double m[9] = {-1.0000000000000001e+300, 3.9994278649507171e+110, -76,
+                         9.9999999999999997e-155, -1.9416222598998952e-249, 49,
+                         -1.1880155640590937, -1.4822633381466785, -6.5701758742626609e-299};
+    static const int ok[] = {CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE, CPOSE_ERR_DEGENERATE, 0};
+    cpose_pose P[8];
+    int r = cpose_gp3p(pw, d, m, P);
+    ck_assert_msg(r >= 0 || documented(r, ok), "undocumented status %d (%s)", r, cpose_status_str(r));
+    /* every returned pose: each world point on its line, |(R p + t) x d - m| small against |m| */
+    for (int q = 0; q < r; ++q)
+        for (int i = 0; i < 3; ++i) {
+            double pc[3], c[3];
+            cpose_mat3_vec(P[q].R, pw + 3 * i, pc);
+            for (int k = 0; k < 3; ++k) pc[k] += P[q].t[k];
+            double dn = cpose_vec3_norm(d + 3 * i), u[3] = {d[3 * i] / dn, d[3 * i + 1] / dn, d[3 * i + 2] / dn};
+            cpose_vec3_cross(pc, u, c);
+            double e = 0, mm = 0;
+            for (int k = 0; k < 3; ++k) {
+                double mk = m[3 * i + k] / dn;
+                e = fmax(e, fabs(c[k] - mk));
+                mm = fmax(mm, fabs(mk));
+            }
+            ck_assert_msg(e <= 1e-6 * fmax(mm, cpose_vec3_norm(pc)), "pose %d: point %d off its line (%.3e)", q, i, e);
+        }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fuzz_regressions");
@@ -249,6 +287,7 @@ int main(void)
     tcase_add_test(tc, test_gp3p_octic_buffer_status);
     tcase_add_test(tc, test_p3p_huge_point);
     tcase_add_test(tc, test_gp3p_pep14_singular_status);
+    tcase_add_test(tc, test_gp3p_overflowing_moment);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
