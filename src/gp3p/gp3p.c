@@ -645,6 +645,32 @@ static int recentre_far(const cpose__gp3p_frame *f, const cpose__gp3p_depths *D,
     return ns;
 }
 
+/* The last filter of both routes for a pose in the caller's frames: finite t; with FRONT_ONLY every
+ * point ahead along its ray; and not a repeat of poses[0..count) (a near-double root split by
+ * rounding gives the same pose twice: keep one). s is the frame scale of the translation test. */
+static inline int gp3p_keep_pose(const cpose_pose *c, const double pw[9], const double *origins,
+                                 const double dirs[9], int front_only, const cpose_pose *poses, int count,
+                                 double s)
+{
+    if (!gp3p_finite(c->t, 3)) return 0;
+    if (front_only)
+        for (int i = 0; i < 3; ++i) {
+            double pc[3];
+            cpose__mat3_vec(c->R, pw + 3 * i, pc);
+            for (int k = 0; k < 3; ++k) pc[k] += c->t[k] - origins[3 * i + k];
+            if (!(cpose__vec3_dot(dirs + 3 * i, pc) > 0.0)) return 0;
+        }
+    for (int q = 0; q < count; ++q) {
+        if (!(fabs(poses[q].R[0] - c->R[0]) <= 1e-9)) continue; /* the usual case, decided at once */
+        const double tn = sqrt(cpose__vec3_dot(c->t, c->t));
+        double dr = 0.0, dt = 0.0;
+        for (int e = 0; e < 9; ++e) dr = GP3P_MAX(dr, fabs(poses[q].R[e] - c->R[e]));
+        for (int e = 0; e < 3; ++e) dt = GP3P_MAX(dt, fabs(poses[q].t[e] - c->t[e]));
+        if (dr <= 1e-9 && dt <= 1e-9 * (s + tn)) return 0;
+    }
+    return 1;
+}
+
 /* The default route (octic + direct pose), on the depths of cpose__gp3p_depth_space: per root the three
  * camera points C_i = x_i + tau_i d_i = H p_i (normalised frames), and the pose on the known plane as
  * cpose_homography_decompose_known_plane computes it from H (R e = H e / lambda for the in-plane
@@ -755,28 +781,7 @@ static int gp3p_fast(const double pw[9], const double dirs[9], const double moms
         double Rc[3];
         cpose__mat3_vec(R, f.c, Rc);
         for (int c = 0; c < 3; ++c) po->t[c] = f.o[c] - Rc[c] + f.s * tRn[c];
-        if (!gp3p_finite(po->t, 3)) continue;
-        if (front_only) {
-            int ok = 1;
-            for (int i = 0; i < 3 && ok; ++i) {
-                double pc[3];
-                cpose__mat3_vec(po->R, pw + 3 * i, pc);
-                for (int c = 0; c < 3; ++c) pc[c] += po->t[c] - origins[3 * i + c];
-                if (!(cpose__vec3_dot(dirs + 3 * i, pc) > 0.0)) ok = 0;
-            }
-            if (!ok) continue;
-        }
-        /* two roots giving the same pose (a near-double root split by rounding): keep one */
-        int dup = 0;
-        for (int q = 0; q < count && !dup; ++q) {
-            if (!(fabs(poses[q].R[0] - po->R[0]) <= 1e-9)) continue; /* the usual case, decided at once */
-            const double tn = sqrt(cpose__vec3_dot(po->t, po->t));
-            double dr = 0.0, dt = 0.0;
-            for (int e = 0; e < 9; ++e) dr = GP3P_MAX(dr, fabs(poses[q].R[e] - po->R[e]));
-            for (int e = 0; e < 3; ++e) dt = GP3P_MAX(dt, fabs(poses[q].t[e] - po->t[e]));
-            if (dr <= 1e-9 && dt <= 1e-9 * (f.s + tn)) dup = 1;
-        }
-        if (dup) continue;
+        if (!gp3p_keep_pose(po, pw, origins, dirs, front_only, poses, count, f.s)) continue;
         count++;
     }
     return count;
@@ -833,27 +838,7 @@ static int gp3p_solve(const double pw[9], const double dirs[9], const double mom
         cpose_mat3_vec(P.R, f.n, Rn);
         for (int e = 0; e < 9; ++e) out.R[e] = P.R[e];
         for (int kk = 0; kk < 3; ++kk) out.t[kk] = f.o[kk] - Rc[kk] + f.s * (P.t[kk] + Rn[kk]);
-        if (!cpose__all_finite(out.t, 3)) continue;
-        if (front_only) {
-            int ok = 1;
-            for (int i = 0; i < 3 && ok; ++i) {
-                double pc[3];
-                cpose_mat3_vec(out.R, pw + 3 * i, pc);
-                for (int kk = 0; kk < 3; ++kk) pc[kk] += out.t[kk] - origins[3 * i + kk];
-                if (!(cpose_vec3_dot(dirs + 3 * i, pc) > 0.0)) ok = 0;
-            }
-            if (!ok) continue;
-        }
-        /* two roots giving the same pose (a near-double root split by rounding): keep one */
-        int dup = 0;
-        double tn = sqrt(cpose_vec3_dot(out.t, out.t));
-        for (int q = 0; q < count && !dup; ++q) {
-            double dr = 0.0, dt = 0.0;
-            for (int e = 0; e < 9; ++e) dr = GP3P_MAX(dr, fabs(poses[q].R[e] - out.R[e]));
-            for (int e = 0; e < 3; ++e) dt = GP3P_MAX(dt, fabs(poses[q].t[e] - out.t[e]));
-            if (dr <= 1e-9 && dt <= 1e-9 * (f.s + tn)) dup = 1;
-        }
-        if (dup) continue;
+        if (!gp3p_keep_pose(&out, pw, origins, dirs, front_only, poses, count, f.s)) continue;
         poses[count++] = out;
     }
     return count;
