@@ -18,22 +18,7 @@ typedef struct {
 static void make_scene(tu_rng *g, size_t n, double noise, scene *s)
 {
     s->n = n;
-    tu_rotation_angle(g, tu_range(g, 0.05, 0.8), s->R);
-    tu_unit3(g, s->t);
-    size_t i = 0;
-    while (i < n) {
-        double X[3] = { tu_range(g, -2, 2), tu_range(g, -2, 2), tu_range(g, 4, 8) }, Y[3];
-        cpose_mat3_vec(s->R, X, Y);
-        for (int k = 0; k < 3; ++k) Y[k] += s->t[k];
-        if (Y[2] < 0.5) continue;
-        s->x1[3 * i] = X[0] / X[2] + noise * tu_normal(g);
-        s->x1[3 * i + 1] = X[1] / X[2] + noise * tu_normal(g);
-        s->x1[3 * i + 2] = 1.0;
-        s->x2[3 * i] = Y[0] / Y[2] + noise * tu_normal(g);
-        s->x2[3 * i + 1] = Y[1] / Y[2] + noise * tu_normal(g);
-        s->x2[3 * i + 2] = 1.0;
-        ++i;
-    }
+    tu_two_view_scene(g, n, noise, 0.05, 0.8, 2, 4, 8, s->R, s->t, s->x1, s->x2);
 }
 
 /* min over the sign of |A - B|_max (E is defined up to sign) */

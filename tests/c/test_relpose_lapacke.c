@@ -11,20 +11,7 @@
 static void scene(tu_rng *g, size_t n, double noise, double *x1, double *x2)
 {
     double R[9], t[3];
-    tu_rotation_angle(g, tu_range(g, 0.05, 0.8), R);
-    tu_unit3(g, t);
-    for (size_t i = 0; i < n;) {
-        double X[3] = { tu_range(g, -2, 2), tu_range(g, -2, 2), tu_range(g, 4, 8) }, Y[3];
-        cpose_mat3_vec(R, X, Y);
-        for (int k = 0; k < 3; ++k) Y[k] += t[k];
-        if (Y[2] < 0.5) continue;
-        for (int k = 0; k < 2; ++k) {
-            x1[3 * i + k] = X[k] / X[2] + noise * tu_normal(g);
-            x2[3 * i + k] = Y[k] / Y[2] + noise * tu_normal(g);
-        }
-        x1[3 * i + 2] = x2[3 * i + 2] = 1.0;
-        ++i;
-    }
+    tu_two_view_scene(g, n, noise, 0.05, 0.8, 2, 4, 8, R, t, x1, x2);
 }
 
 static double diff_sign(const double *a, const double *b, int n)

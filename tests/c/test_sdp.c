@@ -33,22 +33,7 @@ static double monomial(const unsigned char e[7], const double r[4], const double
 /* Points in front of both views (X2 = R X1 + t), normalised coordinates, optional Gaussian noise. */
 static void make_scene(tu_rng *g, size_t n, double noise, double R[9], double t[3], double *x1, double *x2)
 {
-    tu_rotation_angle(g, tu_range(g, 0.1, 0.6), R);
-    tu_unit3(g, t);
-    size_t i = 0;
-    while (i < n) {
-        double X[3] = {tu_range(g, -1.5, 1.5), tu_range(g, -1.5, 1.5), tu_range(g, 3, 6)}, Y[3];
-        cpose_mat3_vec(R, X, Y);
-        for (int k = 0; k < 3; ++k) Y[k] += t[k];
-        if (Y[2] < 0.5) continue;
-        x1[3 * i] = X[0] / X[2] + noise * tu_normal(g);
-        x1[3 * i + 1] = X[1] / X[2] + noise * tu_normal(g);
-        x1[3 * i + 2] = 1.0;
-        x2[3 * i] = Y[0] / Y[2] + noise * tu_normal(g);
-        x2[3 * i + 1] = Y[1] / Y[2] + noise * tu_normal(g);
-        x2[3 * i + 2] = 1.0;
-        ++i;
-    }
+    tu_two_view_scene(g, n, noise, 0.1, 0.6, 1.5, 3, 6, R, t, x1, x2);
 }
 
 static double eta_direct(const double *x1, const double *x2, size_t n, const double R[9], const double t[3])

@@ -17,22 +17,7 @@ enum { NMAX = 120 };
 static void scene(tu_rng *g, size_t n, double noise, double *x1, double *x2)
 {
     double R[9], t[3];
-    tu_rotation_angle(g, tu_range(g, 0.1, 0.6), R);
-    tu_unit3(g, t);
-    size_t i = 0;
-    while (i < n) {
-        double X[3] = {tu_range(g, -1.5, 1.5), tu_range(g, -1.5, 1.5), tu_range(g, 3, 6)}, Y[3];
-        cpose_mat3_vec(R, X, Y);
-        for (int k = 0; k < 3; ++k) Y[k] += t[k];
-        if (Y[2] < 0.5) continue;
-        x1[3 * i] = X[0] / X[2] + noise * tu_normal(g);
-        x1[3 * i + 1] = X[1] / X[2] + noise * tu_normal(g);
-        x1[3 * i + 2] = 1.0;
-        x2[3 * i] = Y[0] / Y[2] + noise * tu_normal(g);
-        x2[3 * i + 1] = Y[1] / Y[2] + noise * tu_normal(g);
-        x2[3 * i + 2] = 1.0;
-        ++i;
-    }
+    tu_two_view_scene(g, n, noise, 0.1, 0.6, 1.5, 3, 6, R, t, x1, x2);
 }
 
 static double cpu_now(void)

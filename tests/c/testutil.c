@@ -158,6 +158,27 @@ void tu_worst_report(const tu_worst *w)
     fflush(stdout);
 }
 
+void tu_two_view_scene(tu_rng *g, size_t n, double noise, double a0, double a1, double w, double z0, double z1,
+                       double R[9], double t[3], double *x1, double *x2)
+{
+    tu_rotation_angle(g, tu_range(g, a0, a1), R);
+    tu_unit3(g, t);
+    size_t i = 0;
+    while (i < n) {
+        double X[3] = {tu_range(g, -w, w), tu_range(g, -w, w), tu_range(g, z0, z1)}, Y[3];
+        cpose_mat3_vec(R, X, Y);
+        for (int k = 0; k < 3; ++k) Y[k] += t[k];
+        if (Y[2] < 0.5) continue;
+        x1[3 * i] = X[0] / X[2] + noise * tu_normal(g);
+        x1[3 * i + 1] = X[1] / X[2] + noise * tu_normal(g);
+        x1[3 * i + 2] = 1.0;
+        x2[3 * i] = Y[0] / Y[2] + noise * tu_normal(g);
+        x2[3 * i + 1] = Y[1] / Y[2] + noise * tu_normal(g);
+        x2[3 * i + 2] = 1.0;
+        ++i;
+    }
+}
+
 int tu_trials(int n)
 {
     const char *e = getenv("CPOSE_TEST_TRIALS_SCALE");

@@ -2,6 +2,7 @@
 #ifndef CPOSE_TESTUTIL_H
 #define CPOSE_TESTUTIL_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include <check.h>
 #include <cpose/cpose.h>
@@ -16,6 +17,12 @@ double tu_normal(tu_rng *g);
 void tu_unit3(tu_rng *g, double v[3]);
 void tu_rotation(tu_rng *g, double R[9]);     /* uniform on SO(3) */
 void tu_rotation_angle(tu_rng *g, double angle, double R[9]); /* random axis, given angle */
+
+/* Two views of n points in front of both: rotation by an angle uniform in [a0, a1] about a random axis,
+ * |t| = 1 (X2 = R X1 + t), points uniform in [-w, w]^2 x [z0, z1] of view 1 with view-2 depth >= 0.5;
+ * normalised coordinates (x, y, 1), each of x, y with Gaussian noise of the given sigma. */
+void tu_two_view_scene(tu_rng *g, size_t n, double noise, double a0, double a1, double w, double z0, double z1,
+                       double R[9], double t[3], double *x1, double *x2);
 
 double tu_max_abs_diff(const double *a, const double *b, int n);
 double tu_maxabs(const double *a, int n);                       /* max |a_i| */
