@@ -5,7 +5,6 @@ demo deterministic), far below what a broken solver gives (degrees or no pose). 
 write exact synthetic problems, so the errors there must be at rounding level.
 """
 import importlib.util
-import math
 import os
 import subprocess
 import sys
@@ -14,6 +13,7 @@ import numpy as np
 import pytest
 
 import cpose
+from geometry import axis_rotation
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.environ.get("CPOSE_SOURCE_DIR") or os.path.dirname(os.path.dirname(HERE))
@@ -22,14 +22,6 @@ DEMO = os.path.join(ROOT, "tools", "demo", "cpose_demo.py")
 _spec = importlib.util.spec_from_file_location("cpose_demo", DEMO)
 demo = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(demo)
-
-
-def rotation(rng, max_angle=math.pi):
-    a = rng.normal(size=3)
-    a /= np.linalg.norm(a)
-    th = rng.uniform(0, max_angle)
-    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-    return np.eye(3) + math.sin(th) * K + (1 - math.cos(th)) * K @ K
 
 
 def csv_row(v):
@@ -105,7 +97,7 @@ def test_bundled_chessboard(bundled):
 
 def write_rig(path, rng, n_in=40, n_out=6):
     """Exact rays of a 3-camera rig (plus gross outliers), in the documented CSV format."""
-    R, t = rotation(rng), rng.uniform(-2, 2, 3)
+    R, t = axis_rotation(rng), rng.uniform(-2, 2, 3)
     origins = np.array([[0.0, 0, 0], [0.4, 0, 0], [-0.3, 0.2, 0.1]])
     X = rng.uniform(-3, 3, (n_in + n_out, 3))
     cam = np.arange(n_in + n_out) % 3
@@ -148,7 +140,7 @@ def test_user_relpose_csv(tmp_path, rng):
     the motion to rounding, the SDP certified."""
     K1 = np.array([[800.0, 2.0, 320], [0, 780, 240], [0, 0, 1]])
     K2 = np.array([[700.0, 0.0, 300], [0, 710, 250], [0, 0, 1]])
-    R = rotation(rng, 0.3)
+    R = axis_rotation(rng, max_angle=0.3)
     t = rng.normal(size=3)
     t /= np.linalg.norm(t)
     X1 = np.c_[rng.uniform(-1, 1, (30, 2)), rng.uniform(4, 8, 30)]
@@ -178,7 +170,7 @@ def test_user_homography_dir(tmp_path, rng):
         fc.write("image,corner,board_x,board_y,pixel_u,pixel_v,norm_x,norm_y\n")
         fp.write("image,r00,r01,r02,r10,r11,r12,r20,r21,r22,tx,ty,tz\n")
         for name in ("a.png", "b.png"):
-            R = rotation(rng, 0.5)
+            R = axis_rotation(rng, max_angle=0.5)
             t = np.array([-0.08, -0.06, 0.0]) + rng.uniform(-0.02, 0.02, 3) + [0, 0, 0.4]
             pc = np.c_[board, np.zeros(len(board))] @ R.T + t
             x = pc[:, :2] / pc[:, 2:]

@@ -10,18 +10,10 @@ import pytest
 from scipy.optimize import brentq
 
 import cpose
+from geometry import quat_rotation as rotation
 
 
 # ---- instances (the paper's protocol) ------------------------------------------------------------
-def rotation(rng):
-    q = rng.standard_normal(4)
-    q /= np.linalg.norm(q)
-    w, x, y, z = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-
-
 def instance(rng, central=False):
     pc = rng.uniform(-250, 250, (3, 3))
     if central:

@@ -6,14 +6,7 @@ import numpy as np
 import pytest
 
 import cpose
-
-
-def random_rotation(rng, max_angle=np.pi):
-    axis = rng.normal(size=3)
-    axis /= np.linalg.norm(axis)
-    a = rng.uniform(0, max_angle)
-    S = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(a) * S + (1 - np.cos(a)) * S @ S
+from geometry import axis_rotation
 
 
 def random_scene(rng, npts=8, lo=-4, hi=2):
@@ -21,7 +14,7 @@ def random_scene(rng, npts=8, lo=-4, hi=2):
     n = rng.normal(size=3)
     n /= np.linalg.norm(n)
     d = 10 ** rng.uniform(-1, 1)
-    R = random_rotation(rng)
+    R = axis_rotation(rng)
     u = rng.normal(size=3)
     t = d * 10 ** rng.uniform(lo, hi) * u / np.linalg.norm(u)
     e1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.6 else [0, 1.0, 0])
@@ -100,7 +93,7 @@ def test_minus_h_without_points_is_another_valid_homography(rng):
 def test_points_2d_and_homogeneous_agree(rng):
     for _ in range(50):
         # pinhole pair looking at a plane in front (z > 0 in both views)
-        R = random_rotation(rng, 0.3)
+        R = axis_rotation(rng, max_angle=0.3)
         t = rng.uniform(-0.3, 0.3, size=3)
         n = np.array([rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), 1.0])
         n /= np.linalg.norm(n)
@@ -178,7 +171,7 @@ def test_known_plane_pose(rng):
 
 
 def test_pure_rotation_is_flagged(rng):
-    R = random_rotation(rng)
+    R = axis_rotation(rng)
     sols = cpose.homography_decompose(2.5 * R)
     assert len(sols) == 1 and sols[0].pure_rotation
     np.testing.assert_allclose(sols[0].R, R, atol=1e-14)

@@ -10,16 +10,9 @@ import pytest
 
 import cpose
 from cpose._common import lib
+from geometry import quat_rotation as rotation
 
 P = np.polynomial.Polynomial
-
-
-def rotation(rng):
-    q = rng.standard_normal(4)
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
 def angle(R1, R2):

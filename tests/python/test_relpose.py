@@ -3,21 +3,11 @@ import numpy as np
 import pytest
 
 import cpose
-
-
-def skew(v):
-    return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-
-
-def rot(rng, angle):
-    a = rng.normal(size=3)
-    a /= np.linalg.norm(a)
-    K = skew(a)
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+from geometry import axis_rotation, skew
 
 
 def scene(rng, n, noise=0.0):
-    R = rot(rng, rng.uniform(0.05, 0.8))
+    R = axis_rotation(rng, rng.uniform(0.05, 0.8))
     t = rng.normal(size=3)
     t /= np.linalg.norm(t)
     X = []
@@ -139,7 +129,7 @@ def expm_so3(w):
 def test_emmg_from_given_start():
     rng = np.random.default_rng(5)
     R, t, x1, x2 = scene(rng, 30)
-    R0 = rot(rng, 0.05) @ R
+    R0 = axis_rotation(rng, 0.05) @ R
     r = cpose.relative_pose(x1, x2, method="emmg", init=(R0, t + 0.05))
     assert rot_err(r.R, R) < 1e-11
     r2 = cpose.relative_pose(x1, x2, method="emmg", init=cpose.Pose(R0, t + 0.05))
