@@ -405,4 +405,17 @@ static inline int fz_select(fz_in *in)
     return s;
 }
 
+/* The libFuzzer hooks every harness defines: their prototypes, and an initialiser that registers the
+ * harness's entry-point table (names[0..n), selected by FZ_ONLY or by the first input byte). */
+int LLVMFuzzerInitialize(int *argc, char ***argv);
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+#define FZ_HARNESS_INIT(names, n)                                                                      \
+    int LLVMFuzzerInitialize(int *argc, char ***argv)                                                  \
+    {                                                                                                  \
+        (void)argc;                                                                                    \
+        (void)argv;                                                                                    \
+        fz_setup(names, n);                                                                            \
+        return 0;                                                                                      \
+    }
+
 #endif

@@ -21,15 +21,7 @@ static const unsigned rays_flags[] = {0u, CPOSE_FRONT_ONLY, CPOSE_GP3P_PEP14, CP
 static const unsigned rays_flags_polish[] = {CPOSE_GP3P_POLISH, CPOSE_GP3P_PEP14 | CPOSE_GP3P_POLISH,
                                              CPOSE_FRONT_ONLY | CPOSE_GP3P_OCTIC | CPOSE_GP3P_POLISH};
 
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc; (void)argv;
-    fz_setup(names, NENT);
-    return 0;
-}
+FZ_HARNESS_INIT(names, NENT)
 
 typedef struct {
     double pw[9], o[9], d[9], m[9];

@@ -13,15 +13,7 @@ static const char *const names[] = {"homography_dlt", "homography_decompose", "h
                                     "homography_decompose_known_plane"};
 enum { NENT = (int)(sizeof names / sizeof names[0]) };
 
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc; (void)argv;
-    fz_setup(names, NENT);
-    return 0;
-}
+FZ_HARNESS_INIT(names, NENT)
 
 enum { NMAX = 300 };
 static double X1[3 * NMAX], X2[3 * NMAX];

@@ -17,15 +17,7 @@ static const char *const names[] = {
     "eig", "sym_eig", "core_status"};
 enum { NENT = (int)(sizeof names / sizeof names[0]) };
 
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc; (void)argv;
-    fz_setup(names, NENT);
-    return 0;
-}
+FZ_HARNESS_INIT(names, NENT)
 
 #define EPS DBL_EPSILON
 

@@ -14,15 +14,7 @@ static const char *const names[] = {"normalize_points", "essential_8pt", "essent
                                     "relpose_emmg", "relpose_7pt", "relpose_lin", "relpose_algebraic_error"};
 enum { NENT = (int)(sizeof names / sizeof names[0]) };
 
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc; (void)argv;
-    fz_setup(names, NENT);
-    return 0;
-}
+FZ_HARNESS_INIT(names, NENT)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

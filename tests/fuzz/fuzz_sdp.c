@@ -9,15 +9,7 @@
 static const char *const names[] = {"relpose_sdp", "relpose_sdp_full"};
 enum { NENT = (int)(sizeof names / sizeof names[0]) };
 
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc; (void)argv;
-    fz_setup(names, NENT);
-    return 0;
-}
+FZ_HARNESS_INIT(names, NENT)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
