@@ -467,7 +467,13 @@ int cpose_eig(const double *A, int n, double *wr, double *wi, double *V)
     double bnorm = 0.0;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-            b[i][j] = h[i][j] = A[i * n + j] / scale;
+            double a = A[i * n + j] / scale;
+            /* Entries below eps^2 max|a_ij| are zero to the backward error (n^2 of them move A by
+             * < n eps^2 |A|); left in, they steer the balancing: scalings of 2^+-500 that make them
+             * O(1) leave a matrix whose backward error, mapped back, is O(|A|) (fuzz: eigenvector
+             * residuals 0.1-0.35 |A| for O(1) matrices with entries of 1e-300 and subnormals). */
+            if (fabs(a) < DBL_EPSILON * DBL_EPSILON) a = 0.0;
+            b[i][j] = h[i][j] = a;
             bnorm += b[i][j] * b[i][j];
         }
     bnorm = sqrt(bnorm);

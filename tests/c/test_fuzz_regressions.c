@@ -276,6 +276,37 @@ START_TEST(test_gp3p_overflowing_moment)
 }
 END_TEST
 
+/* cpose_eig on an O(1) matrix with entries of 1e-300 and subnormals (fuzz_linalg, entry eig,
+ * regressions/linalg/eig-tiny-entries-*): the negligible entries steered the balancing to scalings
+ * of 2^+-500 and the eigenvector of lambda = pi came back with residual 0.13 |A| (linalg.h promises
+ * <= 4e-14 |A|_F). Entries below eps^2 max|a_ij| are now zero to the backward error. */
+START_TEST(test_eig_tiny_entries)
+{
+    const double A[49] = {
+        3.141592653589793, 0.16968163568530023, 1.3221744917196108, 3.0, 0.5, 3.0, 0.0,
+        -5e-324, -5e-324, -5e-324, -5e-324, -5e-324, -5e-324, 7.875,
+        -5e-324, -5e-324, -1.0, -5e-324, -5e-324, -5e-324, -5e-324,
+        -5e-324, -0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, -1e-300, 3.0, -5e-324, -0.0933538865857682, 3.0, -5e-324,
+        -5e-324, -5e-324, -5e-324, -1.0, -5e-324, -5e-324, -5e-324,
+        3.0, -5e-324, -1e-300, -0.0, -5e-324, -5e-324, -5e-324};
+    double wr[7], wi[7], V[49], fro = 0.0;
+    for (int i = 0; i < 49; ++i) fro += A[i] * A[i];
+    fro = sqrt(fro);
+    ck_assert_int_eq(cpose_eig(A, 7, wr, wi, V), CPOSE_OK);
+    for (int j = 0; j < 7; ++j) {
+        if (wi[j] != 0.0) continue;
+        double r2 = 0.0;
+        for (int i = 0; i < 7; ++i) {
+            double s = -wr[j] * V[7 * i + j];
+            for (int k = 0; k < 7; ++k) s += A[7 * i + k] * V[7 * k + j];
+            r2 += s * s;
+        }
+        ck_assert_msg(sqrt(r2) <= 4e-14 * fro, "eigenpair %d (lambda %.17g): residual %.3e", j, wr[j], sqrt(r2));
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fuzz_regressions");
@@ -288,6 +319,7 @@ int main(void)
     tcase_add_test(tc, test_p3p_huge_point);
     tcase_add_test(tc, test_gp3p_pep14_singular_status);
     tcase_add_test(tc, test_gp3p_overflowing_moment);
+    tcase_add_test(tc, test_eig_tiny_entries);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
