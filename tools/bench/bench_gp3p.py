@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.join(HERE, "..", "..", "bindings", "python"))
 
 import cpose  # noqa: E402
 from cpose._common import dptr, ffi, lib  # noqa: E402
+from geom import rot_angle, rotations  # noqa: E402  (tools/bench/geom.py)
 from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 try:
@@ -46,17 +47,6 @@ FAIL_TOL = 1e-6
 
 
 # ---- instances -----------------------------------------------------------------------------------
-def rotations(rng, n):
-    q = rng.standard_normal((n, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    w, x, y, z = q.T
-    R = np.empty((n, 3, 3))
-    R[:, 0] = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], 1)
-    R[:, 1] = np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], 1)
-    R[:, 2] = np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], 1)
-    return R
-
-
 def instances(rng, n, central=False, perspective=False):
     pc = rng.uniform(-L / 2, L / 2, (n, 3, 3))
     if perspective:
@@ -78,14 +68,6 @@ def instances(rng, n, central=False, perspective=False):
 
 
 # ---- metrics -------------------------------------------------------------------------------------
-def rot_angle(R1, R2):
-    """Geodesic angle between rotations (broadcast), accurate for tiny angles (atan2 form)."""
-    M = np.einsum("...ji,...jk->...ik", R1, R2)
-    tr = M[..., 0, 0] + M[..., 1, 1] + M[..., 2, 2]
-    v = np.stack([M[..., 2, 1] - M[..., 1, 2], M[..., 0, 2] - M[..., 2, 0], M[..., 1, 0] - M[..., 0, 1]], -1)
-    return np.arctan2(0.5 * np.linalg.norm(v, axis=-1), 0.5 * (tr - 1.0))
-
-
 def best_errors(Rs, ts, counts, I):
     """Rs (n,k,3,3), ts (n,k,3) NaN-padded -> rotation error, translation error, fail flags."""
     ang = rot_angle(Rs, I["R"][:, None])

@@ -29,6 +29,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "bindings", "python"))
 
 import cpose  # noqa: E402
+from geom import rot_angle, rotations  # noqa: E402  (tools/bench/geom.py)
 from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 try:
@@ -40,25 +41,10 @@ L = 500.0
 TOL = 1e-6
 
 
-def rotations(rng, n):
-    q = rng.standard_normal((n, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    w, x, y, z = q.T
-    return np.stack([np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-                     np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-                     np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], 1)
-
-
-def angle(R1, R2):
-    M = R1.T @ R2
-    s = np.linalg.norm([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]]) / 2
-    return float(np.arctan2(s, (np.trace(M) - 1) / 2))
-
-
 def same_set(a, b):
     if len(a) != len(b):
         return False
-    return all(min((angle(R, R2) + np.linalg.norm(t - t2) / L for R2, t2 in b), default=np.inf) <= TOL
+    return all(min((float(rot_angle(R, R2)) + np.linalg.norm(t - t2) / L for R2, t2 in b), default=np.inf) <= TOL
                for R, t in a)
 
 
@@ -104,7 +90,7 @@ def main():
         for m, sols in sets.items():
             st = stats[m]
             st["nsol"] += len(sols)
-            best = min(((angle(Rs, R[k]), np.linalg.norm(ts - t[k]) / L) for Rs, ts in sols),
+            best = min(((float(rot_angle(Rs, R[k])), np.linalg.norm(ts - t[k]) / L) for Rs, ts in sols),
                        default=(np.inf, np.inf), key=lambda e: max(e))
             st["err"].append(best[0])
             if not (best[0] <= TOL and best[1] <= TOL):

@@ -28,6 +28,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "bindings", "python"))
 
 import cpose  # noqa: E402
+from geom import rot_angle, rotations  # noqa: E402  (tools/bench/geom.py)
 from progress import progress  # noqa: E402  (tools/bench/progress.py)
 
 try:
@@ -43,15 +44,6 @@ L = 500.0
 TOL = 1e-6
 
 
-def rotations(rng, n):
-    q = rng.standard_normal((n, 4))
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    w, x, y, z = q.T
-    return np.stack([np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-                     np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-                     np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], 1)
-
-
 def instances(rng, n, perspective):
     R = rotations(rng, n)
     t = rng.uniform(-250, 250, (n, 3))
@@ -60,12 +52,6 @@ def instances(rng, n, perspective):
         Pc[:, :, 2] = rng.uniform(100, 600, (n, 3))
     X = np.einsum("nji,nkj->nki", R, Pc - t[:, None, :])  # R^T (p - t), row-wise
     return [dict(X=np.ascontiguousarray(X[i]), F=np.ascontiguousarray(Pc[i]), R=R[i], t=t[i]) for i in range(n)]
-
-
-def angle(R1, R2):
-    M = R1.T @ R2
-    s = np.linalg.norm([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]]) / 2
-    return float(np.arctan2(s, (np.trace(M) - 1) / 2))
 
 
 # ---- the solvers, each returning a list of (R, t) ---------------------------------------------------
@@ -100,7 +86,7 @@ def evaluate(name, insts, ref_sets=None):
         sols = fn(d)
         sets.append(sols)
         counts.append(len(sols))
-        best = min(((angle(R, d["R"]), np.linalg.norm(t - d["t"]) / L) for R, t in sols), default=(np.inf, np.inf),
+        best = min(((float(rot_angle(R, d["R"])), np.linalg.norm(t - d["t"]) / L) for R, t in sols), default=(np.inf, np.inf),
                    key=lambda e: max(e))
         errs.append(best[0])
         if not (best[0] <= TOL and best[1] <= TOL):
@@ -108,7 +94,7 @@ def evaluate(name, insts, ref_sets=None):
         if ref_sets is not None:
             ref = ref_sets[k]
             if len(ref) == len(sols) and all(
-                    min((angle(R, R2) + np.linalg.norm(t - t2) / L for R2, t2 in ref), default=np.inf) <= TOL
+                    min((float(rot_angle(R, R2)) + np.linalg.norm(t - t2) / L for R2, t2 in ref), default=np.inf) <= TOL
                     for R, t in sols):
                 same += 1
     errs = np.array(errs)
