@@ -46,6 +46,8 @@ static inline int make_data(fz_in *in, uint64_t *seed, size_t n, rtruth *T, int 
         X[1] = 2 * fz_normal(seed);
         X[2] = 4 + 6 * fz_unif(seed);
         if (kind == 1) X[2] = (pd - pn[0] * X[0] - pn[1] * X[1]) / pn[2];
+        /* the plane can pass behind camera 1 (pn X > pd): such a point is not in front (inexact datum) */
+        if (!(X[2] > 0.5)) { X[2] = fabs(X[2]) + 0.5; *inexact = 1; }
         for (int r = 0; r < 3; ++r) Y[r] = R[3 * r] * X[0] + R[3 * r + 1] * X[1] + R[3 * r + 2] * X[2] + base * T->t[r];
         if (!(Y[2] > 0.5)) { Y[2] = fabs(Y[2]) + 0.5; *inexact = 1; } /* keep it in front (inexact datum) */
         for (int k = 0; k < 3; ++k) { X1[3 * i + k] = X[k] / X[2]; X2[3 * i + k] = Y[k] / Y[2]; }
