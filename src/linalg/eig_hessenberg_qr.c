@@ -395,11 +395,11 @@ static double residual_norm(double b[NMAX][NMAX], int n, double lambda, const do
  * the backward-stable level, refine by inverse iteration on B - lambda I (LU with partial pivoting,
  * zero pivots replaced by eps |B|); each step makes the residual ~ eps |B| |v|. If v is nearly
  * orthogonal to the true eigenvector (extreme grading), restart from a generic vector. */
-static void refine_eigvec(double b[NMAX][NMAX], int n, double bnorm, double lambda, double *v)
+static double refine_eigvec(double b[NMAX][NMAX], int n, double bnorm, double lambda, double *v)
 {
     const double target = 4.0 * n * DBL_EPSILON * bnorm;
     double res = residual_norm(b, n, lambda, v);
-    if (res <= target) return;
+    if (res <= target) return res;
     double m[NMAX][NMAX];
     int piv[NMAX];
     for (int i = 0; i < n; ++i) {
@@ -454,6 +454,7 @@ static void refine_eigvec(double b[NMAX][NMAX], int n, double bnorm, double lamb
             if (res <= target) break;
         }
     }
+    return res;
 }
 
 int cpose_eig(const double *A, int n, double *wr, double *wi, double *V)
@@ -494,7 +495,10 @@ int cpose_eig(const double *A, int n, double *wr, double *wi, double *V)
                 continue;
             }
             real_eigvec(h, z, n, k, dscale, perm, tnorm, col);
-            refine_eigvec(b, n, bnorm, h[k][k], col);
+            /* A residual still far above the backward-stable level after the refinement means the
+             * eigenvector is wrong (fuzz: structured 16x16 matrices, 0.13 |A|): say so rather than
+             * return it (1e-9 n |B|: legitimate vectors, defective eigenvalues included, are at ~eps) */
+            if (!(refine_eigvec(b, n, bnorm, h[k][k], col) <= 1e-9 * n * bnorm)) return CPOSE_ERR_NO_CONVERGENCE;
             /* sign convention: largest-magnitude component positive */
             int im = 0;
             for (int r = 1; r < n; ++r)
