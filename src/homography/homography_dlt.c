@@ -119,6 +119,10 @@ int cpose_homography_dlt(const double *x1, const double *x2, size_t n, double H[
 {
     if (!x1 || !x2 || !H) return CPOSE_ERR_INVALID_ARG;
     if (n < 4) return CPOSE_ERR_TOO_FEW_POINTS;
+    /* NaN/Inf anywhere takes precedence over a degenerate point (a point at infinity) seen earlier:
+     * the status must not depend on the order of the points (fuzz finding 11). */
+    for (size_t i = 0; i < 3 * n; ++i)
+        if (!isfinite(x1[i]) || !isfinite(x2[i])) return CPOSE_ERR_NONFINITE;
     double c1x, c1y, s1, c2x, c2y, s2;
     int st = hartley(x1, n, &c1x, &c1y, &s1);
     if (st < 0) return st;

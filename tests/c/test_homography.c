@@ -944,6 +944,14 @@ START_TEST(test_dlt_degenerate_and_invalid)
     memcpy(b, sq1, sizeof b);
     b[5] = 0.0; /* point at infinity */
     ck_assert_int_eq(cpose_homography_dlt(b, sq2, 4, H), CPOSE_ERR_DEGENERATE);
+    /* a NaN after the point at infinity, or in the second image: NONFINITE whatever the order */
+    b[10] = NAN;
+    ck_assert_int_eq(cpose_homography_dlt(b, sq2, 4, H), CPOSE_ERR_NONFINITE);
+    b[10] = sq1[10];
+    double b2[12];
+    memcpy(b2, sq2, sizeof b2);
+    b2[11] = INFINITY;
+    ck_assert_int_eq(cpose_homography_dlt(b, b2, 4, H), CPOSE_ERR_NONFINITE);
     /* three of four collinear (in both images, as an exact homography keeps them) */
     double c1[12] = { 0, 0, 1, 1, 1, 1, 2, 2, 1, 0, 1, 1 };
     double c2[12] = { 0, 0, 1, 2, 1, 1, 4, 2, 1, 0.3, 1.1, 1 };

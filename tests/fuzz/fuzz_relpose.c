@@ -202,7 +202,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
         if (op && op->flags) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "flags %u gave %d", op->flags, r); return 0; }
         int fin = all_finite_data(n) && (!ip || (fz_finite(ip->R, 9) && fz_finite(ip->t, 3)));
-        if (!fin) { FZ_REQUIRE(r < 0, "non-finite input gave success"); if (n >= 5) fz_nonfinite_ret(r); return 0; }
+        /* TOO_FEW_POINTS precedes NONFINITE (relpose.h): 5 points with a start pose, 7 without */
+        if (!fin) { FZ_REQUIRE(r < 0, "non-finite input gave success"); if (n >= (ip ? 5u : 7u)) fz_nonfinite_ret(r); return 0; }
         if (r < 0 && r != CPOSE_ERR_NO_CONVERGENCE && r != CPOSE_ERR_NO_SOLUTION) return 0;
         fz_ok_count[sel]++;
         if (data_extreme(n)) return 0;
