@@ -18,13 +18,28 @@
  * n^T E n shared), the scale comes from the distances, and Gauss-Newton on the three equations
  * refines the depths to machine precision (often the algebraic depths already are).
  * The pose follows from two orthonormal frames built on the world and camera triangles
- * (R = B_c B_w^T is a rotation to rounding by construction; the plane normals from the two edges
- * other than the longest), t = P_k - R X_k at the point of smallest |X_k| (a centroid would carry
- * the rounding of a far point to the near ones).
+ * (R = B_c^T B_w is a rotation to rounding by construction): on the normal routes at the vertex o
+ * opposite the longest edge, first axis along the longest edge (the best-resolved direction: median
+ * rotation error 3.4e-16 -> 3.0e-16 against edge 12), normal from the two edges at o (the two other
+ * than the longest), t = P_o - R X_o; on the far-vertex route edge 12 first and t = P_k - R X_k at the
+ * point of smallest |X_k| (a centroid, or a far anchor, would carry the rounding of a far point to the
+ * near ones).
  * Numerics: everything that carries 1 - c_ij uses d_ij = |f_i - f_j|^2 / 2 (exact for unit
  * vectors), so narrow fields of view (c -> 1) lose nothing to cancellation; the cubic's
  * coefficients are closed forms (sympy-factored) in s, 1 - c^2 = d (2 - d) and
- * 1 - c12 c13 c23; world edges are scaled by their largest component (any finite scene).
+ * 1 - c12 c13 c23; its three-real-root case takes the largest root from a cubic Hermite fit of
+ * cos(acos(x) / 3) in sqrt((1 + x) / 2) and Newton steps (no acos/cos). World edges are used as they
+ * are when every squared edge is in [1e-12, 1e12], else in units of a power of two near their
+ * largest component (exact; any finite scene; below 2^-961 the points coincide to the precision of
+ * doubles: CPOSE_ERR_DEGENERATE).
+ * Two routes, the same mathematics: p3p_fast handles the common case (no far vertex, squared edges in
+ * [1e-12, 1e12], bearing norms^2 in (1e-280, 1e280), a proper triangle, |X| <= 1e300) in one pass
+ * with the points relabelled so that edge 23 is the longest (then o is point 1 and every index is a
+ * constant), Gauss-Newton inlined with its constants formed once, the scale of each intersection from
+ * the longest edge's equation alone, and the 3x3 product of the pose on pairs of doubles (GCC/Clang
+ * vector extensions, baseline SSE2; a struct fallback gives bitwise-identical results); it declines
+ * everything else, every error status included, to p3p_core (scaling, the far-vertex relabelling and
+ * route, rescaled bearings).
  * Sensitivity: with nearly collinear world points (triangle height h << size L) every distance
  * formulation, this one included, loses eps (L / h)^2 in the rotation about the near-line.
  * One point far from the other two (issue 7: fuzz inputs with a point 1e16 and 2e80 away returned
@@ -44,8 +59,10 @@
  * rather than evaluated where the depths reproduce the distances to rounding and the triangle is
  * well conditioned relative to the depths (an error bound with a measured margin of ~100, ~98 %
  * of the poses of the benchmark protocols); elsewhere the frames and the two points other than the
- * anchor are tested directly. Instructions per call (callgrind, tools/bench/callgrind_minimal.sh):
- * 1,969 on the cube protocol, 2,521 perspective (were 2,280 / 2,946 with the evaluated validation).
+ * anchor are tested directly (finite, nonzero R X + t required: coordinates near DBL_MAX can
+ * overflow it). Instructions per call (callgrind, tools/bench/callgrind_minimal.sh, session 3):
+ * 1,473 on the cube protocol, 1,867 perspective (session 2: 1,969 / 2,521; PoseLib's Ding P3P:
+ * 1,525); tools/bench/results/octic_p3p.md, "P3P, session 3".
  */
 #include <float.h>
 #include <math.h>
@@ -194,7 +211,7 @@ static int all_finite(const double *v, int n)
     return 1;
 }
 
-/* Cube root by bit-level initial guess (exponent / 3) and Newton steps: a few multiplies instead of
+/* Cube root by bit-level initial guess (exponent / 3) and Halley steps: a few multiplies instead of
  * a libm call. */
 static double fast_cbrt(double v)
 {
@@ -206,22 +223,31 @@ static double fast_cbrt(double v)
     bits = bits / 3u + 0x2a9f7893782da1ceULL;
     double y;
     memcpy(&y, &bits, sizeof y);
-    for (int i = 0; i < 3; ++i) /* 5 % -> 3e-3 -> 6e-6 -> 4e-11; the caller's Newton step finishes */
-        y = y - (y * y * y - a) / (3.0 * y * y);
+    const double a2 = a + a;
+    for (int i = 0; i < 2; ++i) { /* Halley, cubic convergence: 5 % -> 1e-4 -> 1e-12; the caller's Newton step finishes */
+        const double y3 = y * y * y;
+        y = y * ((y3 + a2) / (y3 + y3 + a)); /* (ratio first: no underflow for tiny v) */
+    }
     return copysign(y, v);
 }
 
 /* Point x on the unit bearing f under (R, t), in front: |(R x + t) x f|^2 <= 1e-18 |R x + t|^2 +
- * (64 eps scale)^2, scale = |x|_max + |t|_max (the rounding of R x + t itself). */
+ * (64 eps scale)^2, scale = |x|_max + |t|_max (the rounding of R x + t itself). Evaluated on
+ * (R x + t) / |R x + t|_max, and false unless R x + t is finite and nonzero: with coordinates near
+ * DBL_MAX the sum can overflow, and inf <= inf must not pass (fuzz: points at -DBL_MAX). */
 static inline int on_bearing(const double R[9], const double t[3], const double x[3], const double f[3], double scale)
 {
     const double p0 = R[0] * x[0] + R[1] * x[1] + R[2] * x[2] + t[0];
     const double p1 = R[3] * x[0] + R[4] * x[1] + R[5] * x[2] + t[1];
     const double p2 = R[6] * x[0] + R[7] * x[1] + R[8] * x[2] + t[2];
-    const double cx = p1 * f[2] - p2 * f[1], cy = p2 * f[0] - p0 * f[2], cz = p0 * f[1] - p1 * f[0];
-    const double rt = 64.0 * DBL_EPSILON * scale;
-    return p0 * f[0] + p1 * f[1] + p2 * f[2] > 0.0 &&
-           cx * cx + cy * cy + cz * cz <= 1e-18 * (p0 * p0 + p1 * p1 + p2 * p2) + rt * rt;
+    const double m = MAXD(fabs(p0), MAXD(fabs(p1), fabs(p2)));
+    if (!(m > 0.0 && m < INFINITY))
+        return 0;
+    const double q0 = p0 / m, q1 = p1 / m, q2 = p2 / m;
+    const double cx = q1 * f[2] - q2 * f[1], cy = q2 * f[0] - q0 * f[2], cz = q0 * f[1] - q1 * f[0];
+    const double rt = 64.0 * DBL_EPSILON * (scale / m);
+    return q0 * f[0] + q1 * f[1] + q2 * f[2] > 0.0 &&
+           cx * cx + cy * cy + cz * cz <= 1e-18 * (q0 * q0 + q1 * q1 + q2 * q2) + rt * rt;
 }
 
 /* The form of the symmetric E (11 12 13 22 23 33) on the plane spanned by g1 = e_pi + a1 e_mm,
@@ -243,7 +269,7 @@ static inline double frob2(const double T[6])
 }
 
 /* Real roots of x^3 + a x^2 + b x + c (1 or 3), each polished by Newton. */
-static int cubic_roots(double a, double b, double c, double x[3])
+static inline int cubic_roots(double a, double b, double c, double x[3])
 {
     const double a3 = a / 3.0;
     const double p = b - a * a3, q = (2.0 * a3 * a3 - b) * a3 + c; /* t^3 + p t + q, x = t - a/3 */
@@ -260,7 +286,19 @@ static int cubic_roots(double a, double b, double c, double x[3])
         const double r = sqrt(-p3);
         double cphi = -half_q / (r * r * r);
         cphi = cphi > 1.0 ? 1.0 : (cphi < -1.0 ? -1.0 : cphi);
-        x[0] = 2.0 * r * cos(acos(cphi) / 3.0) - a3;
+        /* the largest, 2 r cos(acos(cphi) / 3): with u = sqrt((1 + cphi) / 2) = cos(acos(cphi) / 2),
+         * cos(acos(cphi) / 3) = h(u) = cos(2/3 acos(u)), smooth on [0, 1]; its cubic Hermite interpolant
+         * (h(0) = 1/2, h'(0) = 1/sqrt(3), h(1) = 1, h'(1) = 4/9) is within 8e-4 relative, and two Newton
+         * steps on t^3 + p t + q (plus the polish below) take it to rounding: a few flops instead of
+         * acos and cos */
+        const double u = sqrt(0.5 + 0.5 * cphi);
+        double t = 2.0 * r * (0.5 + u * (0.5773502691896258 + u * (-0.099144982823696 + u * 0.0217947136340702)));
+        for (int k = 0; k < 2; ++k) {
+            const double dt = 3.0 * t * t + p; /* 3 (t^2 - r^2) >= 0 here (t >= r) */
+            if (dt > 0.0)
+                t -= ((t * t + p) * t + q) / dt;
+        }
+        x[0] = t - a3;
         n = 1;
     }
     { /* one Newton step: quadratic convergence, 4e-11 -> rounding */
@@ -377,27 +415,43 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
     if (w[0] <= 1e-20 || w[1] <= 1e-20 || w[2] <= 1e-20)
         return CPOSE_ERR_DEGENERATE;
 
-    /* world edges in units of their largest component (no overflow/underflow for any finite scene) */
-    double e12[3], e13[3], e23[3], s[3];
-    for (int k = 0; k < 3; ++k)
-        e12[k] = X[3 + k] - X[k], e13[k] = X[6 + k] - X[k];
-    double sc = 0.0;
+    /* World edges. In the common range (every squared edge in [1e-12, 1e12]) they are used as they
+     * are; otherwise (and for NaN/Inf, which fail the range test) in units of a power of two near
+     * their largest component (exact; no overflow/underflow for any finite scene: the conic's
+     * quantities grow like s^6). */
+    double e12[3], e13[3], e23[3], s[3], sc = 1.0;
     for (int k = 0; k < 3; ++k) {
-        sc = MAXD(sc, fabs(e12[k]));
-        sc = MAXD(sc, fabs(e13[k]));
-    }
-    if (!(sc > 0.0 && sc < INFINITY)) /* NaN/Inf inputs (a NaN may also show up below) */
-        return !all_finite(X, 9) || sc > 0.0 ? CPOSE_ERR_NONFINITE : CPOSE_ERR_DEGENERATE;
-    {
-        const double isc = 1.0 / sc;
-        for (int k = 0; k < 3; ++k) {
-            e12[k] *= isc, e13[k] *= isc;
-            e23[k] = e13[k] - e12[k]; /* exact when points 2 and 3 are near (Sterbenz) */
-        }
+        e12[k] = X[3 + k] - X[k], e13[k] = X[6 + k] - X[k];
+        e23[k] = e13[k] - e12[k]; /* exact when points 2 and 3 are near (Sterbenz) */
     }
     s[0] = e12[0] * e12[0] + e12[1] * e12[1] + e12[2] * e12[2];
     s[1] = e13[0] * e13[0] + e13[1] * e13[1] + e13[2] * e13[2];
     s[2] = e23[0] * e23[0] + e23[1] * e23[1] + e23[2] * e23[2];
+    if (!(s[0] + s[1] + s[2] <= 1e12 && MIND(s[0], MIND(s[1], s[2])) >= 1e-12)) {
+        double m = 0.0;
+        for (int k = 0; k < 3; ++k) {
+            m = MAXD(m, fabs(e12[k]));
+            m = MAXD(m, fabs(e13[k]));
+        }
+        if (!(m > 0.0 && m < INFINITY) || !all_finite(X, 9)) /* NaN/Inf inputs, coincident points */
+            return !all_finite(X, 9) || m > 0.0 ? CPOSE_ERR_NONFINITE : CPOSE_ERR_DEGENERATE;
+        int ex;
+        (void)frexp(m, &ex); /* m = f 2^ex, f in [0.5, 1): the edges become <= 1 in magnitude */
+        if (ex < -960)
+            /* Every edge below 2^-961 ~ 1e-289: the points coincide to the precision of doubles (a pose
+             * of such a scene has t, R X + t near the subnormal range, where rounding is absolute and
+             * the validation tolerance cannot be met; fuzz finding, world points ~1e-321). */
+            return CPOSE_ERR_DEGENERATE;
+        ex = ex > 1023 ? 1023 : ex; /* (2^1024 overflows: then <= 2) */
+        sc = ldexp(1.0, ex);
+        for (int k = 0; k < 3; ++k) {
+            e12[k] = ldexp(e12[k], -ex), e13[k] = ldexp(e13[k], -ex);
+            e23[k] = e13[k] - e12[k];
+        }
+        s[0] = e12[0] * e12[0] + e12[1] * e12[1] + e12[2] * e12[2];
+        s[1] = e13[0] * e13[0] + e13[1] * e13[1] + e13[2] * e13[2];
+        s[2] = e23[0] * e23[0] + e23[1] * e23[1] + e23[2] * e23[2];
+    }
 
     /* the longest (lg) and shortest (sh) edges (index order 12, 13, 23) */
     const int lg = s[0] >= s[1] ? (s[0] >= s[2] ? 0 : 2) : (s[1] >= s[2] ? 1 : 2);
@@ -455,24 +509,21 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
         kfar = -ds / sqrt(ns);
     }
 
-    /* world frame B_w (rows: unit edge 12, in-plane normal, plane normal) */
-    const double inv12 = 1.0 / sqrt(s[0]), invA = 1.0 / sqrt(area2);
-    double bw[3][3];
-    for (int m = 0; m < 3; ++m)
-        bw[0][m] = e12[m] * inv12, bw[2][m] = nw[m] * invA;
-    bw[1][0] = bw[2][1] * bw[0][2] - bw[2][2] * bw[0][1];
-    bw[1][1] = bw[2][2] * bw[0][0] - bw[2][0] * bw[0][2];
-    bw[1][2] = bw[2][0] * bw[0][1] - bw[2][1] * bw[0][0];
+    /* World frame B_w (rows: unit first edge, in-plane normal, plane normal) and the validation
+     * constants. The normal route builds both frames on the vertex o opposite the longest edge: first
+     * edge X_a - X_o, normal (X_a - X_o) x (X_b - X_o) (the two edges other than the longest, see
+     * above), t anchored at o (the camera point P_o is formed for the frame anyway). The far-vertex
+     * route keeps edge 12 and anchors t at the point of smallest |X_k| (a far point's rounding, O(eps
+     * |X_far|), would otherwise reach the near ones). */
+    static const int opp_v[3] = {2, 1, 0}; /* vertex opposite edge 12, 13, 23 */
+    const int vo = opp_v[lg], va = vo == 0 ? 1 : 0, vb = vo == 2 ? 1 : 2;
+    const double area = sqrt(area2), invA = 1.0 / area;
+    double bw[3][3], inv12;
     /* B_w orthonormal to 1e-10 (|b0|^2, |b2|^2, b0 . b2): tested only where the cheap validation does
      * not prove it (kappa < 126 there: b0 . b2 is rounding times kappa) */
     int wok = -1;
-    /* |X_i| (max-abs), for the anchor of t and the validation */
-    double xn[3];
-    for (int i = 0; i < 3; ++i)
-        xn[i] = MAXD(fabs(X[3 * i]), MAXD(fabs(X[3 * i + 1]), fabs(X[3 * i + 2])));
-    const double ssum = s[0] + s[1] + s[2];
-    const int ka = xn[0] <= xn[1] ? (xn[0] <= xn[2] ? 0 : 2) : (xn[1] <= xn[2] ? 1 : 2);
-    const int ko[2] = {ka == 0 ? 1 : 0, ka == 2 ? 1 : 2}; /* the other two */
+    double xn[3] = {0.0, 0.0, 0.0};
+    int ka = vo, ko[2] = {va, vb};
     /* Constants of the cheap validation (see the candidates loop): the residual of a point under a pose
      * built from depths that reproduce the three distances to rounding is below 100 eps (sc (L + l_max)
      * kappa^2 + |X|_max + |t|_max), L the longest edge and kappa = L^2 / (2 area) >= 1 (the frame
@@ -480,16 +531,42 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
      * the edges with a gain <= kappa; the second term is the rounding of R X + t). Measured over
      * random, thin, narrow, near-camera, offset, near-far and tiny-scale scenes the largest residual
      * was 1.1 eps (sc (L + l_max) kappa + |X|_max + |t|_max), so the bound holds with a margin of ~90;
-     * 0.35e-9 of the smallest depth is what the contract needs (val_shape, val_round in units of sc,
-     * 0 -> never proved for the far-vertex route, which is always tested directly). */
-    double val_shape = INFINITY, val_round = INFINITY, Lr = 0.0, xall = 0.0;
+     * 0.35e-9 of the smallest depth is what the contract needs (val_shape, val_round in units of sc;
+     * never proved for the far-vertex route, which is always tested directly). Here
+     * val_c = val_shape L + val_round |X|_max, with |X|_max <= |X_o|_max + sc L (L = |e_lg|, in units
+     * of sc: every |X_i - X_o| component is at most an edge length). */
+    double val_shape = INFINITY, val_round = INFINITY, val_c = INFINITY;
     if (!fv) {
+        /* first edge: the longest, X_b - X_a = e_lg (its direction is the best resolved); the normal
+         * (X_a - X_o) x (X_b - X_o) is nw, negated for o = 1 (X_a - X_o = -e12, X_b - X_o = e23) */
+        const double *wl = lg == 0 ? e12 : (lg == 1 ? e13 : e23);
+        const double sgn = vo == 1 ? -invA : invA;
+        inv12 = 1.0 / sqrt(s[lg]); /* 1 / |X_b - X_a| */
+        for (int m = 0; m < 3; ++m)
+            bw[0][m] = wl[m] * inv12, bw[2][m] = nw[m] * sgn;
         const double kap = s[lg] * invA;
-        Lr = sqrt(s[lg]);
-        xall = MAXD(xn[0], MAXD(xn[1], xn[2]));
+        const double xo = MAXD(fabs(X[3 * vo]), MAXD(fabs(X[3 * vo + 1]), fabs(X[3 * vo + 2])));
         val_shape = (100.0 * DBL_EPSILON / 0.35e-9) * kap * kap;
         val_round = (100.0 * DBL_EPSILON / 0.35e-9) / sc;
+        val_c = val_shape * sqrt(s[lg]) + val_round * (xo + sc * sqrt(s[lg]));
+        if (!(xo + sc * sqrt(s[lg]) <= 1e300))
+            /* coordinates near DBL_MAX: R X_i + t may overflow in doubles, so the pose is tested (and
+             * dropped if it does), not proved (fuzz: points at -DBL_MAX, the harness's R X + t was NaN) */
+            val_c = INFINITY;
+    } else {
+        inv12 = 1.0 / sqrt(s[0]);
+        for (int m = 0; m < 3; ++m)
+            bw[0][m] = e12[m] * inv12, bw[2][m] = nw[m] * invA;
+        /* |X_i| (max-abs), for the anchor of t and the validation */
+        for (int i = 0; i < 3; ++i)
+            xn[i] = MAXD(fabs(X[3 * i]), MAXD(fabs(X[3 * i + 1]), fabs(X[3 * i + 2])));
+        ka = xn[0] <= xn[1] ? (xn[0] <= xn[2] ? 0 : 2) : (xn[1] <= xn[2] ? 1 : 2);
+        ko[0] = ka == 0 ? 1 : 0, ko[1] = ka == 2 ? 1 : 2; /* the other two */
     }
+    bw[1][0] = bw[2][1] * bw[0][2] - bw[2][2] * bw[0][1];
+    bw[1][1] = bw[2][2] * bw[0][0] - bw[2][0] * bw[0][2];
+    bw[1][2] = bw[2][0] * bw[0][1] - bw[2][1] * bw[0][0];
+    const double ssum = s[0] + s[1] + s[2];
 
     double init[4][3];
     int ninit = 0, count = 0;
@@ -744,6 +821,79 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
         }
     }
 candidates:
+    if (!fv) {
+        /* the normal route: frames on vertex o (see the world frame above), written straight into
+         * poses[count] (a slot past the count is scratch until the pose passes) */
+        const double *Xo = X + 3 * vo;
+        const double xo0 = Xo[0], xo1 = Xo[1], xo2 = Xo[2];
+        const double w00 = bw[0][0], w01 = bw[0][1], w02 = bw[0][2], w10 = bw[1][0], w11 = bw[1][1], w12 = bw[1][2];
+        const double w20 = bw[2][0], w21 = bw[2][1], w22 = bw[2][2];
+        const double *fo = f[vo], *fa = f[va], *fb = f[vb];
+        for (int ci = 0; ci < ninit; ++ci) {
+            double lam[3] = {init[ci][0], init[ci][1], init[ci][2]};
+            const int conv = refine_depths(lam, dd, s);
+            if (!conv || !(lam[0] > 0.0 && lam[1] > 0.0 && lam[2] > 0.0))
+                continue;
+            int dup = 0;
+            for (int o = 0; o < count && !dup; ++o)
+                dup = fabs(found[o][0] - lam[0]) <= 1e-12 * lam[0] && fabs(found[o][1] - lam[1]) <= 1e-12 * lam[1] &&
+                      fabs(found[o][2] - lam[2]) <= 1e-12 * lam[2];
+            if (dup)
+                continue;
+            found[count][0] = lam[0], found[count][1] = lam[1], found[count][2] = lam[2];
+            /* camera frame B_c on P_i = l_i f_i: b0 = (P_b - P_a) / |X_b - X_a| when the distances are
+             * reproduced to rounding (else its own norm), b2 = (P_a - P_o) x (P_b - P_o) normalised by
+             * its own norm (the area of a thin triangle is less accurate than its edges), b1 = b2 x b0;
+             * R = B_c^T B_w, t = sc P_o - R X_o */
+            const double lo = lam[vo], la = lam[va], lb = lam[vb];
+            const double pox = lo * fo[0], poy = lo * fo[1], poz = lo * fo[2];
+            const double pax = la * fa[0], pay = la * fa[1], paz = la * fa[2];
+            const double pbx = lb * fb[0], pby = lb * fb[1], pbz = lb * fb[2];
+            const double ax = pax - pox, ay = pay - poy, az = paz - poz;
+            const double bx = pbx - pox, by = pby - poy, bz = pbz - poz;
+            const double cx = pbx - pax, cy = pby - pay, cz = pbz - paz;
+            const double ncx = ay * bz - az * by, ncy = az * bx - ax * bz, ncz = ax * by - ay * bx;
+            const double i1 = conv == 2 ? inv12 : 1.0 / sqrt(cx * cx + cy * cy + cz * cz);
+            const double i3 = 1.0 / sqrt(ncx * ncx + ncy * ncy + ncz * ncz);
+            const double b0x = cx * i1, b0y = cy * i1, b0z = cz * i1;
+            const double b2x = ncx * i3, b2y = ncy * i3, b2z = ncz * i3;
+            const double b1x = b2y * b0z - b2z * b0y, b1y = b2z * b0x - b2x * b0z, b1z = b2x * b0y - b2y * b0x;
+            double *R = poses[count].R, *t = poses[count].t;
+            const double R0 = b0x * w00 + b1x * w10 + b2x * w20, R1 = b0x * w01 + b1x * w11 + b2x * w21;
+            const double R2 = b0x * w02 + b1x * w12 + b2x * w22, R3 = b0y * w00 + b1y * w10 + b2y * w20;
+            const double R4 = b0y * w01 + b1y * w11 + b2y * w21, R5 = b0y * w02 + b1y * w12 + b2y * w22;
+            const double R6 = b0z * w00 + b1z * w10 + b2z * w20, R7 = b0z * w01 + b1z * w11 + b2z * w21;
+            const double R8 = b0z * w02 + b1z * w12 + b2z * w22;
+            const double t0 = sc * pox - (R0 * xo0 + R1 * xo1 + R2 * xo2);
+            const double t1 = sc * poy - (R3 * xo0 + R4 * xo1 + R5 * xo2);
+            const double t2 = sc * poz - (R6 * xo0 + R7 * xo1 + R8 * xo2);
+            R[0] = R0, R[1] = R1, R[2] = R2, R[3] = R3, R[4] = R4, R[5] = R5, R[6] = R6, R[7] = R7, R[8] = R8;
+            t[0] = t0, t[1] = t1, t[2] = t2;
+            /* Validation (issue 7, the contract; see the far-vertex loop below for the evaluated form):
+             * proved when conv == 2 and 100 eps (sc (L + l_max) kappa^2 + |X|_max + |t|_max) <= 0.35e-9
+             * sc l_min and l_max / |X_b - X_a| <= 1e4 (the bound of the world-frame comment; |t|_1 >= |t|_max,
+             * and NaN or Inf fails it, so a t that overflowed is dropped) */
+            const double t1n = fabs(t0) + fabs(t1) + fabs(t2);
+            const double lmin = MIND(lam[0], MIND(lam[1], lam[2])), lmax = MAXD(lam[0], MAXD(lam[1], lam[2]));
+            if (!(conv == 2 && val_c + val_shape * lmax + val_round * t1n <= lmin && lmax * inv12 <= 1e4)) {
+                if (!(t1n < INFINITY))
+                    continue;
+                if (wok < 0) {
+                    const double bw02[6] = {w00, w01, w02, w20, w21, w22};
+                    wok = frame_ok(bw02);
+                }
+                const double b02[6] = {b0x, b0y, b0z, b2x, b2y, b2z};
+                const double tn = MAXD(fabs(t0), MAXD(fabs(t1), fabs(t2)));
+                const double *Xa = X + 3 * va, *Xb = X + 3 * vb;
+                const double xa = MAXD(fabs(Xa[0]), MAXD(fabs(Xa[1]), fabs(Xa[2])));
+                const double xb = MAXD(fabs(Xb[0]), MAXD(fabs(Xb[1]), fabs(Xb[2])));
+                if (!(wok && frame_ok(b02) && on_bearing(R, t, Xa, fa, xa + tn) && on_bearing(R, t, Xb, fb, xb + tn)))
+                    continue;
+            }
+            count++;
+        }
+        return count;
+    }
     for (int ci = 0; ci < ninit; ++ci) {
         {
             double lam[3] = {init[ci][0], init[ci][1], init[ci][2]};
@@ -760,7 +910,7 @@ candidates:
 
             double Rz[9], tz[3];
             double b02[6];
-            frame_pose(lam, f, bw, lg, conv == 2 ? inv12 : 0.0, sc, X + 3 * ka, ka, Rz, tz, b02);
+            frame_pose(lam, f, bw, lg, 0.0, sc, X + 3 * ka, ka, Rz, tz, b02);
             /* Validation (issue 7, the contract): R orthonormal to 1e-9 and every point on its bearing
              * and in front, |(R X_i + t) x f_i|^2 <= 1e-18 |R X_i + t|^2 + (64 eps (|X_i| + |t|))^2 (the
              * second term the rounding of R X_i + t itself, which no pose in doubles avoids). A candidate
@@ -774,8 +924,7 @@ candidates:
                 const double t1n = fabs(tz[0]) + fabs(tz[1]) + fabs(tz[2]);
                 if (!(t1n < INFINITY)) /* (a NaN in R reaches t) */
                     continue;
-                const double lmin = MIND(lam[0], MIND(lam[1], lam[2])), lmax = MAXD(lam[0], MAXD(lam[1], lam[2]));
-                /* Cheaply when it is provable (see val_shape above): with the three distances reproduced
+                /* (The normal route's loop above proves it cheaply when it is provable (see val_shape above): with the three distances reproduced
                  * to rounding, |R X_i + t - sc P_i| <= B = 100 eps (sc (L + l_max) kappa^2 + |X|_max +
                  * |t|_max), and B <= 0.35e-9 sc l_min implies the contract for every point (|(R X_i + t)
                  * x f_i| <= |R X_i + t - sc l_i f_i| <= 1e-9 |R X_i + t|, and (R X_i + t) . f_i > 0). It
@@ -784,7 +933,7 @@ candidates:
                  * = r12 / s12 plus 16 eps l_max / |e12| (the bearings are unit only to rounding), < 4e-11
                  * for l_max / |e12| <= 1e4. Otherwise the frame is tested and the two points other than
                  * the anchor (on its bearing by construction, P_k = l_k f_k) are tested directly. */
-                if (!(conv == 2 && val_shape * (Lr + lmax) + val_round * (xall + t1n) <= lmin && lmax * inv12 <= 1e4)) {
+                {
                     if (wok < 0) {
                         const double bw02[6] = {bw[0][0], bw[0][1], bw[0][2], bw[2][0], bw[2][1], bw[2][2]};
                         wok = frame_ok(bw02);
@@ -803,9 +952,371 @@ candidates:
     return count;
 }
 
+/* Pairs of doubles for the fast route's pose: GCC/Clang vector extensions where available (baseline
+ * SSE2 packed arithmetic, the same IEEE operations lane by lane), else a struct with the same
+ * element-wise semantics (CPOSE_P3P_SCALAR forces it, for testing): results are bitwise identical. */
+#if defined(__GNUC__) && !defined(CPOSE_P3P_SCALAR)
+typedef double p3v __attribute__((vector_size(16)));
+static inline p3v v_make(double a, double b) { p3v r = {a, b}; return r; }
+static inline p3v v_add(p3v a, p3v b) { return a + b; }
+static inline p3v v_sub(p3v a, p3v b) { return a - b; }
+static inline p3v v_mul(p3v a, p3v b) { return a * b; }
+static inline double v_lo(p3v a) { return a[0]; }
+static inline double v_hi(p3v a) { return a[1]; }
+#else
+typedef struct {
+    double e[2];
+} p3v;
+static inline p3v v_make(double a, double b) { p3v r; r.e[0] = a, r.e[1] = b; return r; }
+static inline p3v v_add(p3v a, p3v b) { return v_make(a.e[0] + b.e[0], a.e[1] + b.e[1]); }
+static inline p3v v_sub(p3v a, p3v b) { return v_make(a.e[0] - b.e[0], a.e[1] - b.e[1]); }
+static inline p3v v_mul(p3v a, p3v b) { return v_make(a.e[0] * b.e[0], a.e[1] * b.e[1]); }
+static inline double v_lo(p3v a) { return a.e[0]; }
+static inline double v_hi(p3v a) { return a.e[1]; }
+#endif
+static inline p3v v_splat(double a) { return v_make(a, a); }
+
+/* refine_depths for the fast route, inlined with the data in registers (2 d_ij and the tolerances
+ * formed once per call by the caller): the same iteration, stopped at 4e-16 relative from the first
+ * evaluation (refine_depths: 3e-16, 4e-16 after two steps). The fast route's frames on the longest
+ * edge and vertex 1 resolve the rotation better than the edge-12 frames did (test_p3p median
+ * 3.41e-16 -> 3.02e-16 at 3e-16), so the looser stop (3.05e-16; bench_p3p.py, 1e5 trials: cube
+ * 3.04e-16, perspective 6.87e-16, against 3.34e-16 / 7.06e-16 before) keeps the median accuracy above
+ * the previous level for ~50 / ~80 instructions less per call (the p99 moves by +4 / +5 %). */
+typedef struct {
+    double d0, d1, d2, e0, e1, e2, s0, s1, s2, t0, t1, t2;
+} gn_consts;
+
+static inline int refine_fast(double *pl0, double *pl1, double *pl2, const gn_consts *gc)
+{
+    const double d0 = gc->d0, d1 = gc->d1, d2 = gc->d2, e0 = gc->e0, e1 = gc->e1, e2 = gc->e2;
+    const double s0 = gc->s0, s1 = gc->s1, s2 = gc->s2, t0 = gc->t0, t1 = gc->t1, t2 = gc->t2;
+    double l0 = *pl0, l1 = *pl1, l2 = *pl2, r0, r1, r2;
+    int conv = 0;
+    for (int it = 0;; ++it) {
+        const double u01 = l0 - l1, u02 = l0 - l2, u12 = l1 - l2;
+        r0 = u01 * u01 + e0 * l0 * l1 - s0;
+        r1 = u02 * u02 + e1 * l0 * l2 - s1;
+        r2 = u12 * u12 + e2 * l1 * l2 - s2;
+        if (fabs(r0) <= t0 && fabs(r1) <= t1 && fabs(r2) <= t2) {
+            conv = 2;
+            break;
+        }
+        if (it == 5)
+            break;
+        const double a = u01 + d0 * l1, b = -u01 + d0 * l0;
+        const double cc = u02 + d1 * l2, e = -u02 + d1 * l0;
+        const double f = u12 + d2 * l2, g = -u12 + d2 * l1;
+        const double det = -(a * e * f + b * cc * g);
+        if (!(fabs(det) > 0.0))
+            break;
+        const double k = 0.5 / det;
+        const double x0 = (-e * f * r0 - b * g * r1 + b * e * r2) * k;
+        const double x1 = (-cc * g * r0 + a * g * r1 - a * e * r2) * k;
+        const double x2 = (cc * f * r0 - a * f * r1 - b * cc * r2) * k;
+        l0 -= x0, l1 -= x1, l2 -= x2;
+    }
+    *pl0 = l0, *pl1 = l1, *pl2 = l2;
+    if (!conv)
+        conv = fabs(r0) <= 1e-10 * s0 && fabs(r1) <= 1e-10 * s1 && fabs(r2) <= 1e-10 * s2;
+    return conv;
+}
+
+/* The two lines of the degenerate member D (singular point n, n_kk its largest component) met with
+ * the conic E, as in p3p_core's normal route: the points with all three depths of one sign, scaled
+ * by the longest edge's equation (edge 23, s23; (L_2 - L_3)^2 + 2 d23 L_2 L_3 = s23 / kappa^2: the
+ * direction is exact to rounding, so one equation fixes the scale as well as their sum). Returns
+ * the number of starting depths written (0..4), or 0 when the member has no real line pair. */
+static inline int line_points(const double D[6], const double E[6], const double n[3], int kk, const double dd[3],
+                              double s23, double init[4][3])
+{
+#define SIDX(i, j) ((i) == (j) ? ((i) == 0 ? 0 : ((i) == 1 ? 3 : 5)) : ((i) + (j) == 1 ? 1 : ((i) + (j) == 2 ? 2 : 4)))
+    const int ii = kk == 0 ? 1 : 0, jj = kk == 2 ? 1 : 2;
+    const double A = D[SIDX(ii, ii)], B = D[SIDX(ii, jj)], C = D[SIDX(jj, jj)];
+    const double disc = B * B - A * C;
+    if (!(disc > 0.0))
+        return 0;
+    const double gg = B + copysign(sqrt(disc), B);
+    const double n0 = n[0], n1 = n[1], n2 = n[2];
+    const double En0 = E[0] * n0 + E[1] * n1 + E[2] * n2, En1 = E[1] * n0 + E[3] * n1 + E[4] * n2;
+    const double En2 = E[2] * n0 + E[4] * n1 + E[5] * n2;
+    const double qa = n0 * En0 + n1 * En1 + n2 * En2;
+    const double Eii = E[SIDX(ii, ii)], Eij = E[SIDX(ii, jj)], Ejj = E[SIDX(jj, jj)];
+    const double Eni = ii == 0 ? En0 : En1, Enj = jj == 1 ? En1 : En2;
+#undef SIDX
+    const double d23 = dd[2];
+    int ninit = 0;
+    for (int li = 0; li < 2; ++li) {
+        const double pi_ = li == 0 ? gg : C, pj_ = li == 0 ? -A : -gg;
+        const double pv0 = kk == 0 ? 0.0 : pi_, pv1 = kk == 0 ? pi_ : (kk == 1 ? 0.0 : pj_), pv2 = kk == 2 ? 0.0 : pj_;
+        const double qb = pi_ * Eni + pj_ * Enj;
+        const double qc = pi_ * (pi_ * Eii + 2.0 * pj_ * Eij) + pj_ * pj_ * Ejj;
+        double qd = qb * qb - qa * qc;
+        if (qd < 0.0) {
+            if (qd < -1e-6 * (qb * qb + fabs(qa * qc)))
+                continue;
+            qd = 0.0;
+        }
+        const double qg = qb + copysign(sqrt(qd), qb);
+        for (int sI = 0; sI < 2; ++sI) {
+            const double x = sI == 0 ? qg : qc, y = sI == 0 ? -qa : -qg;
+            const double L0 = x * n0 + y * pv0, L1 = x * n1 + y * pv1, L2 = x * n2 + y * pv2;
+            if (!(L0 * L1 > 0.0 && L0 * L2 > 0.0))
+                continue;
+            const double t12 = L1 - L2;
+            const double mq = t12 * t12 + 2.0 * d23 * L1 * L2;
+            if (!(mq > 0.0))
+                continue;
+            const double kp = copysign(sqrt(s23 / mq), L0);
+            init[ninit][0] = kp * L0, init[ninit][1] = kp * L1, init[ninit][2] = kp * L2;
+            ninit++;
+        }
+    }
+    return ninit;
+}
+
+/* f = b / |b| for |b|^2 in (1e-280, 1e280) (else, and for NaN/Inf, 0: p3p_core rescales or reports) */
+static inline int unit_bearing(const double *b, double f[3])
+{
+    const double x = b[0], y = b[1], z = b[2];
+    const double n2 = x * x + y * y + z * z;
+    if (!(n2 > 1e-280 && n2 < 1e280))
+        return 0;
+    const double inv = 1.0 / sqrt(n2);
+    f[0] = x * inv, f[1] = y * inv, f[2] = z * inv;
+    return 1;
+}
+
+/* The common case, in one pass with fixed labels: no far vertex (every squared edge >= 1e-4 of the
+ * longest), squared edges in [1e-12, 1e12] (no scaling needed: the conic's quantities grow like s^6),
+ * bearings of moderate norm, a proper triangle, |X| <= 1e300. The points are relabelled so that edge 23 is the
+ * longest (the pencil D1, D2 is then far from singular, and the frames are built on vertex 1, opposite
+ * it: first edge 23, normal from edges 12 and 13; t anchored at point 1); with the labels fixed every
+ * index is a constant. Same mathematics as p3p_core's normal route (see there); anything else
+ * (including every error status) is left to p3p_core: returns P3P_DECLINE. */
+enum { P3P_DECLINE = -1000 };
+
+static int p3p_fast(const double X[9], const double bearings[9], cpose_pose poses[4])
+{
+    /* world edges under the given labels: u = X2 - X1, v = X3 - X1, q = X3 - X2 */
+    const double u0 = X[3] - X[0], u1 = X[4] - X[1], u2 = X[5] - X[2];
+    const double v0 = X[6] - X[0], v1 = X[7] - X[1], v2 = X[8] - X[2];
+    const double q0 = X[6] - X[3], q1 = X[7] - X[4], q2 = X[8] - X[5];
+    const double su = u0 * u0 + u1 * u1 + u2 * u2, sv = v0 * v0 + v1 * v1 + v2 * v2, sq = q0 * q0 + q1 * q1 + q2 * q2;
+    const double smax = MAXD(su, MAXD(sv, sq)), smin = MIND(su, MIND(sv, sq));
+    /* (NaN/Inf fail the sum test) */
+    if (!(su + sv + sq <= 1e12 && smin >= 1e-12 && smin >= 1e-4 * smax))
+        return P3P_DECLINE;
+    /* relabel: new point i is old point p_i, edge 23 the longest; E12, E13, E23 the new edges */
+    double a0, a1, a2, b0, b1, b2, S0, S1, S2;
+    double c0x, c0y, c0z;
+    int p0, p1, p2;
+    if (su >= sv && su >= sq) { /* old 12 longest: p = (3, 1, 2) */
+        p0 = 2, p1 = 0, p2 = 1;
+        a0 = -v0, a1 = -v1, a2 = -v2, b0 = -q0, b1 = -q1, b2 = -q2, c0x = u0, c0y = u1, c0z = u2;
+        S0 = sv, S1 = sq, S2 = su;
+    } else if (sv >= sq) { /* old 13 longest: p = (2, 1, 3) */
+        p0 = 1, p1 = 0, p2 = 2;
+        a0 = -u0, a1 = -u1, a2 = -u2, b0 = q0, b1 = q1, b2 = q2, c0x = v0, c0y = v1, c0z = v2;
+        S0 = su, S1 = sq, S2 = sv;
+    } else {
+        p0 = 0, p1 = 1, p2 = 2;
+        a0 = u0, a1 = u1, a2 = u2, b0 = v0, b1 = v1, b2 = v2, c0x = q0, c0y = q1, c0z = q2;
+        S0 = su, S1 = sv, S2 = sq;
+    }
+    /* unit bearings (relabelled) */
+    double f[3][3];
+    if (!unit_bearing(bearings + 3 * p0, f[0]) || !unit_bearing(bearings + 3 * p1, f[1]) ||
+        !unit_bearing(bearings + 3 * p2, f[2]))
+        return P3P_DECLINE;
+    /* d_ij = 1 - c_ij = |f_i - f_j|^2 / 2, c = 1 - d, w = 1 - c^2 = d (2 - d) (order 12, 13, 23) */
+    double dd[3];
+    {
+        const double x0 = f[0][0] - f[1][0], y0 = f[0][1] - f[1][1], z0 = f[0][2] - f[1][2];
+        const double x1 = f[0][0] - f[2][0], y1 = f[0][1] - f[2][1], z1 = f[0][2] - f[2][2];
+        const double x2 = f[1][0] - f[2][0], y2 = f[1][1] - f[2][1], z2 = f[1][2] - f[2][2];
+        dd[0] = 0.5 * (x0 * x0 + y0 * y0 + z0 * z0);
+        dd[1] = 0.5 * (x1 * x1 + y1 * y1 + z1 * z1);
+        dd[2] = 0.5 * (x2 * x2 + y2 * y2 + z2 * z2);
+    }
+    const double cc0 = 1.0 - dd[0], cc1 = 1.0 - dd[1], cc2 = 1.0 - dd[2];
+    const double w0 = dd[0] * (2.0 - dd[0]), w1 = dd[1] * (2.0 - dd[1]), w2 = dd[2] * (2.0 - dd[2]);
+    if (!(w0 > 1e-20 && w1 > 1e-20 && w2 > 1e-20))
+        return P3P_DECLINE;
+    /* world normal E12 x E13 (the two edges other than the longest) and the proper-triangle test */
+    const double nx = a1 * b2 - a2 * b1, ny = a2 * b0 - a0 * b2, nz = a0 * b1 - a1 * b0;
+    const double area2 = nx * nx + ny * ny + nz * nz;
+    if (!(area2 > 1e-20 * S0 * S1))
+        return P3P_DECLINE;
+    /* world frame B_w: unit E23, in-plane normal, unit plane normal */
+    const double Lr = sqrt(S2), inv23 = 1.0 / Lr, invA = 1.0 / sqrt(area2);
+    const double w00 = c0x * inv23, w01 = c0y * inv23, w02 = c0z * inv23;
+    const double w20 = nx * invA, w21 = ny * invA, w22 = nz * invA;
+    const double w10 = w21 * w02 - w22 * w01, w11 = w22 * w00 - w20 * w02, w12 = w20 * w01 - w21 * w00;
+    /* the cheap validation's constants (p3p_core: val_shape, val_round, val_c; sc = 1, |X_i|_max <=
+     * |X_1|_max + L) */
+    const double *Xo = X + 3 * p0;
+    const double xo0 = Xo[0], xo1 = Xo[1], xo2 = Xo[2];
+    const double kap = S2 * invA, xom = MAXD(fabs(xo0), MAXD(fabs(xo1), fabs(xo2)));
+    if (!(xom <= 1e300)) /* (t could overflow: p3p_core tests it) */
+        return P3P_DECLINE;
+    /* |t|_max <= |t|_1 <= sqrt(3) |t|_2 <= sqrt(3) (l_1 + |X_1|_2) <= 1.75 l_max + 3 |X_1|_max: the
+     * bound's |t| term is folded into the per-call constant and the l_max coefficient */
+    const double val_round = 100.0 * DBL_EPSILON / 0.35e-9, val_shape = val_round * (kap * kap + 1.75);
+    const double val_c = val_round * kap * kap * Lr + val_round * (4.0 * xom + Lr);
+
+    /* the pencil (p3p_core) */
+    const double s21 = S2 - S1;
+    const double k3 = S1 * (S2 * w1 - S1 * w2);
+    const double D1[6] = {S2, -S2 * cc0, 0.0, S2 - S0, S0 * cc2, -S0};
+    const double D2[6] = {S2, 0.0, -S2 * cc1, -S1, S1 * cc2, s21};
+    /* 1 - c12 c13 c23 = d12 + c12 (d13 + c13 d23) */
+    const double e3 = dd[0] + cc0 * (dd[1] + cc1 * dd[2]);
+    const double k0 = S0 * (S2 * w0 - S0 * w2);
+    const double k1 = 2.0 * S0 * S2 * e3 - w0 * S2 * s21 - w2 * S0 * (S0 + 2.0 * S1);
+    const double k2 = 2.0 * S1 * S2 * e3 - w1 * S2 * (S2 - S0) - w2 * S1 * (S1 + 2.0 * S0);
+    double W[3][2], bw1 = 1.0, bw2 = 0.0;
+    int ng = 1;
+    {
+        const double kmax = MAXD(MAXD(fabs(k0), fabs(k1)), MAXD(fabs(k2), fabs(k3)));
+        const double tiny = 1e-13 * kmax;
+        if (!(kmax > 0.0))
+            return 0;
+        if (fabs(k0) <= tiny && fabs(k3) <= tiny) {
+            W[0][0] = 1.0, W[0][1] = 0.0;
+            W[1][0] = 0.0, W[1][1] = 1.0;
+            if (fabs(k2) >= fabs(k1))
+                W[2][0] = 1.0, W[2][1] = -k1 / k2;
+            else
+                W[2][0] = -k2 / k1, W[2][1] = 1.0;
+            ng = 3;
+        } else {
+            const int rev = fabs(k3) < fabs(k0);
+            double g[3];
+            const int nr = !rev ? cubic_roots(k2 / k3, k1 / k3, k0 / k3, g) : cubic_roots(k1 / k0, k2 / k0, k3 / k0, g);
+            if (nr == 1)
+                bw1 = rev ? g[0] : 1.0, bw2 = rev ? 1.0 : g[0];
+            else
+                for (int r = 0; r < 3; ++r)
+                    W[r][0] = rev ? g[r] : 1.0, W[r][1] = rev ? 1.0 : g[r];
+            ng = nr;
+        }
+    }
+    /* the best-conditioned indefinite member (p3p_core), then D0 = w1 D1 + w2 D2 once */
+    if (ng > 1) {
+        double best_q = 0.0;
+        for (int r = 0; r < ng; ++r) {
+            const double g1 = W[r][0], g2 = W[r][1];
+            const double T[6] = {g1 * D1[0] + g2 * D2[0], g1 * D1[1], g2 * D2[2], g1 * D1[3] + g2 * D2[3],
+                                 g1 * D1[4] + g2 * D2[4], g1 * D1[5] + g2 * D2[5]};
+            const double ms = T[0] * T[3] - T[1] * T[1] + T[0] * T[5] - T[2] * T[2] + T[3] * T[5] - T[4] * T[4];
+            const double f2 = T[0] * T[0] + T[3] * T[3] + T[5] * T[5] + 2.0 * (T[1] * T[1] + T[2] * T[2] + T[4] * T[4]);
+            const double qq = -ms / f2;
+            if (qq > best_q)
+                best_q = qq, bw1 = g1, bw2 = g2;
+        }
+        if (!(best_q > 0.0))
+            return 0;
+    }
+    const double D[6] = {bw1 * D1[0] + bw2 * D2[0], bw1 * D1[1], bw2 * D2[2], bw1 * D1[3] + bw2 * D2[3],
+                         bw1 * D1[4] + bw2 * D2[4], bw1 * D1[5] + bw2 * D2[5]};
+    const double ad0 = D[3] * D[5] - D[4] * D[4], ad3 = D[0] * D[5] - D[2] * D[2], ad5 = D[0] * D[3] - D[1] * D[1];
+    double n[3];
+    int kk;
+    if (fabs(ad0) >= fabs(ad3) && fabs(ad0) >= fabs(ad5))
+        kk = 0, n[0] = ad0, n[1] = D[2] * D[4] - D[1] * D[5], n[2] = D[1] * D[4] - D[2] * D[3];
+    else if (fabs(ad3) >= fabs(ad5))
+        kk = 1, n[0] = D[2] * D[4] - D[1] * D[5], n[1] = ad3, n[2] = D[1] * D[2] - D[0] * D[4];
+    else
+        kk = 2, n[0] = D[1] * D[4] - D[2] * D[3], n[1] = D[1] * D[2] - D[0] * D[4], n[2] = ad5;
+    /* the conic of the smaller weight (p3p_core) */
+    const int use1 = fabs(bw1) < fabs(bw2);
+    const double E[6] = {S2, use1 ? D1[1] : 0.0, use1 ? 0.0 : D2[2], use1 ? D1[3] : D2[3], use1 ? D1[4] : D2[4],
+                         use1 ? D1[5] : D2[5]};
+    double init[4][3];
+    int ninit, count = 0;
+    /* (kk a constant in each call: no indexing) */
+    switch (kk) {
+    case 0: ninit = line_points(D, E, n, 0, dd, S2, init); break;
+    case 1: ninit = line_points(D, E, n, 1, dd, S2, init); break;
+    default: ninit = line_points(D, E, n, 2, dd, S2, init); break;
+    }
+
+    /* candidates: Gauss-Newton, then the pose on the frames of vertex 1 (p3p_core's normal loop) */
+    double found[4][3];
+    int wok = -1;
+    const p3v sw00 = v_splat(w00), sw01 = v_splat(w01), sw02 = v_splat(w02), sw10 = v_splat(w10), sw11 = v_splat(w11);
+    const p3v sw12 = v_splat(w12), sw20 = v_splat(w20), sw21 = v_splat(w21), sw22 = v_splat(w22);
+    const p3v sxo0 = v_splat(xo0), sxo1 = v_splat(xo1), sxo2 = v_splat(xo2);
+    /* refine_fast's constants: 2 d_ij and the tolerance 4e-16 s (see refine_fast) */
+    const gn_consts gc = {dd[0], dd[1], dd[2], 2.0 * dd[0], 2.0 * dd[1], 2.0 * dd[2], S0, S1, S2,
+                          4e-16 * S0, 4e-16 * S1, 4e-16 * S2};
+    for (int ci = 0; ci < ninit; ++ci) {
+        double lo = init[ci][0], la = init[ci][1], lb = init[ci][2];
+        const int conv = refine_fast(&lo, &la, &lb, &gc);
+        if (!conv || !(lo > 0.0 && la > 0.0 && lb > 0.0))
+            continue;
+        int dup = 0;
+        for (int o = 0; o < count && !dup; ++o)
+            dup = fabs(found[o][0] - lo) <= 1e-12 * lo && fabs(found[o][1] - la) <= 1e-12 * la &&
+                  fabs(found[o][2] - lb) <= 1e-12 * lb;
+        if (dup)
+            continue;
+        found[count][0] = lo, found[count][1] = la, found[count][2] = lb;
+        const double pox = lo * f[0][0], poy = lo * f[0][1], poz = lo * f[0][2];
+        const double pax = la * f[1][0], pay = la * f[1][1], paz = la * f[1][2];
+        const double pbx = lb * f[2][0], pby = lb * f[2][1], pbz = lb * f[2][2];
+        const double ax = pax - pox, ay = pay - poy, az = paz - poz;
+        const double bx = pbx - pox, by = pby - poy, bz = pbz - poz;
+        const double cx = pbx - pax, cy = pby - pay, cz = pbz - paz;
+        const double ncx = ay * bz - az * by, ncy = az * bx - ax * bz, ncz = ax * by - ay * bx;
+        const double i1 = conv == 2 ? inv23 : 1.0 / sqrt(cx * cx + cy * cy + cz * cz);
+        const double ncn2 = ncx * ncx + ncy * ncy + ncz * ncz, i3 = 1.0 / sqrt(ncn2);
+        const double b0x = cx * i1, b0y = cy * i1, b0z = cz * i1;
+        const double b2x = ncx * i3, b2y = ncy * i3, b2z = ncz * i3;
+        const double b1x = b2y * b0z - b2z * b0y, b1y = b2z * b0x - b2x * b0z, b1z = b2x * b0y - b2y * b0x;
+        const p3v b0 = v_make(b0x, b0y), b1 = v_make(b1x, b1y), b2 = v_make(b2x, b2y), po = v_make(pox, poy);
+        /* R = B_c^T B_w by columns: rows 1-2 of column q as a pair, row 3 scalar; t = P_1 - R X_1 */
+        const p3v r0 = v_add(v_add(v_mul(b0, sw00), v_mul(b1, sw10)), v_mul(b2, sw20));
+        const p3v r1 = v_add(v_add(v_mul(b0, sw01), v_mul(b1, sw11)), v_mul(b2, sw21));
+        const p3v r2 = v_add(v_add(v_mul(b0, sw02), v_mul(b1, sw12)), v_mul(b2, sw22));
+        const double R6 = b0z * w00 + b1z * w10 + b2z * w20, R7 = b0z * w01 + b1z * w11 + b2z * w21;
+        const double R8 = b0z * w02 + b1z * w12 + b2z * w22;
+        const p3v txy = v_sub(po, v_add(v_add(v_mul(r0, sxo0), v_mul(r1, sxo1)), v_mul(r2, sxo2)));
+        const double t0 = v_lo(txy), t1 = v_hi(txy), t2 = poz - (R6 * xo0 + R7 * xo1 + R8 * xo2);
+        double *R = poses[count].R, *t = poses[count].t;
+        R[0] = v_lo(r0), R[1] = v_lo(r1), R[2] = v_lo(r2), R[3] = v_hi(r0), R[4] = v_hi(r1), R[5] = v_hi(r2);
+        R[6] = R6, R[7] = R7, R[8] = R8;
+        t[0] = t0, t[1] = t1, t[2] = t2;
+        /* Validation: proved by p3p_core's bound (with |t| bounded as above, l_max / |E23| <= 1e4) when
+         * |n_c| > 0 (then B_c, R and t are finite: the depths are, conv == 2, and |X_1|_max <= 1e300),
+         * else evaluated */
+        const double lmin = MIND(lo, MIND(la, lb)), lmax = MAXD(lo, MAXD(la, lb));
+        if (!(conv == 2 && val_c + val_shape * lmax <= lmin && lmax * inv23 <= 1e4 && ncn2 > 0.0)) {
+            const double t1n = fabs(t0) + fabs(t1) + fabs(t2);
+            if (!(t1n < INFINITY))
+                continue;
+            if (wok < 0) {
+                const double bw02[6] = {w00, w01, w02, w20, w21, w22};
+                wok = frame_ok(bw02);
+            }
+            const double b02[6] = {b0x, b0y, b0z, b2x, b2y, b2z};
+            const double tn = MAXD(fabs(t0), MAXD(fabs(t1), fabs(t2)));
+            const double *Xa = X + 3 * p1, *Xb = X + 3 * p2;
+            const double xa = MAXD(fabs(Xa[0]), MAXD(fabs(Xa[1]), fabs(Xa[2])));
+            const double xb = MAXD(fabs(Xb[0]), MAXD(fabs(Xb[1]), fabs(Xb[2])));
+            if (!(wok && frame_ok(b02) && on_bearing(R, t, Xa, f[1], xa + tn) && on_bearing(R, t, Xb, f[2], xb + tn)))
+                continue;
+        }
+        count++;
+    }
+    return count;
+}
+
 int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose poses[4])
 {
     if (!points_world || !bearings || !poses)
         return CPOSE_ERR_INVALID_ARG;
-    return p3p_core(points_world, bearings, poses, 1);
+    const int n = p3p_fast(points_world, bearings, poses);
+    return n != P3P_DECLINE ? n : p3p_core(points_world, bearings, poses, 1);
 }

@@ -613,6 +613,134 @@ START_TEST(test_huge_coordinates)
         returned += n > 0 ? n : 0;
     }
     printf("p3p coordinates near DBL_MAX: %d poses returned on 3000 scenes, all within the contract\n", returned);
+    /* second fuzz input (18:12): points at -DBL_MAX, a finite pose whose R X_i + t overflowed in doubles
+     * (the evaluated check let inf <= inf pass): every returned pose must evaluate finitely */
+    {
+        const double M = DBL_MAX;
+        const double X2[9] = {9.875, -M, -M, -M, -M, -M, 1.3799541500107453, 1, 1};
+        const double F2[9] = {-M, 9.875, -M, -M, -M, 14.25, 100000000, M, 4};
+        const int n2 = cpose_p3p(X2, F2, poses);
+        ck_assert_msg(n2 >= 0 || n2 == CPOSE_ERR_DEGENERATE, "status %d", n2);
+        for (int i = 0; i < n2; ++i) {
+            ck_assert(contract_ratio(&poses[i], X2, F2) <= 1.0);
+            for (int q = 0; q < 3; ++q)
+                for (int r = 0; r < 3; ++r)
+                    ck_assert(isfinite(poses[i].R[3 * r] * X2[3 * q] + poses[i].R[3 * r + 1] * X2[3 * q + 1] +
+                                       poses[i].R[3 * r + 2] * X2[3 * q + 2] + poses[i].t[r]));
+        }
+    }
+}
+END_TEST
+
+/* Subnormal-size scenes (fuzz_gp3p, entry p3p, recorded in tests/fuzz/regressions/gp3p: world points
+ * ~1e-321 gave a pose off its bearing by one subnormal ulp, 5e-4 of the scale). Now: scenes whose edges
+ * are all below 2^-961 are CPOSE_ERR_DEGENERATE; down to that size poses are found and within the
+ * contract. */
+START_TEST(test_tiny_coordinates)
+{
+    const double X[9] = {0, 8.2014897209646926e-322, 3.7944241600607735e-321, 0, 0, 0, 0, 1.2549267404367662e-321, 0};
+    const double F[9] = {0, 1.3852600723000345e-309, 0.12424134419262325, -0.86682658843749949, 0.30475293196292663,
+                         5.9303737112464196e-299, -0.76220703125, 9.9999999999999997e+199, -1.1553244005534909e-274};
+    cpose_pose poses[4];
+    ck_assert_int_eq(cpose_p3p(X, F, poses), CPOSE_ERR_DEGENERATE);
+    tu_rng g;
+    tu_seed(&g, 3309);
+    int found = 0, degenerate = 0;
+    for (int k = 0; k < 2000; ++k) {
+        double R[9], t[3], Y[9], B[9];
+        instance(&g, 250.0, 0.0, R, t, Y, B);
+        const double sc = pow(10.0, tu_range(&g, -320, -280));
+        for (int e = 0; e < 9; ++e)
+            Y[e] *= sc;
+        const int n = cpose_p3p(Y, B, poses);
+        ck_assert_msg(n >= 0 || n == CPOSE_ERR_DEGENERATE, "status %d", n);
+        degenerate += n < 0;
+        for (int i = 0; i < n; ++i)
+            ck_assert_msg(contract_ratio(&poses[i], Y, B) <= 1.0, "instance %d pose %d", k, i);
+        if (n > 0 && sc >= 1e-285) {
+            const double ts[3] = {t[0] * sc, t[1] * sc, t[2] * sc};
+            found += best_match(poses, n, R, ts, 250.0 * sc, NULL) < 1e-6;
+        }
+    }
+    printf("p3p tiny scenes (1e-320..1e-280): %d degenerate, ground truth found on %d, every pose within the contract\n",
+           degenerate, found);
+    ck_assert_int_gt(degenerate, 0);
+    ck_assert_int_gt(found, 0);
+}
+END_TEST
+
+/* The fast route (squared edges in [1e-12, 1e12], no far vertex, moderate bearing norms: one pass with
+ * the labels fixed so that edge 23 is the longest) against the general route it declines to otherwise:
+ * the same scene (1) under the 6 orders of its correspondences (every relabelling branch of the fast
+ * route), (2) with the world scaled by 2^24 (squared edges ~1e19: the general route, power-of-two
+ * scaling; t scales, R does not), (3) with the bearings scaled by 1e150 (|b|^2 > 1e280: the general
+ * route rescales them). Same solution sets, poses within 1e-10; cube and perspective protocols. */
+START_TEST(test_fast_vs_general_route)
+{
+    tu_rng g;
+    tu_seed(&g, 3308);
+    enum { T = 3000 };
+    static const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    tu_worst wp = {"p3p relabelled vs original pose deviation", 0, 0};
+    tu_worst ws = {"p3p general route (world x 2^24) vs fast route pose deviation", 0, 0};
+    tu_worst wb = {"p3p general route (bearings x 1e150) vs fast route pose deviation", 0, 0};
+    int total = 0;
+    const int nt = tu_trials(T);
+    for (int k = 0; k < nt; ++k) {
+        double R[9], t[3], X[9], F[9];
+        cpose_pose a[4], b[4];
+        instance(&g, 250.0, k % 2 ? 100.0 : 0.0, R, t, X, F);
+        const int na = cpose_p3p(X, F, a);
+        ck_assert_int_ge(na, 0);
+        total += na;
+        for (int q = 1; q < 6; ++q) {
+            double Xp[9], Fp[9];
+            for (int i = 0; i < 3; ++i)
+                for (int c = 0; c < 3; ++c)
+                    Xp[3 * i + c] = X[3 * perm[q][i] + c], Fp[3 * i + c] = F[3 * perm[q][i] + c];
+            const int nb = cpose_p3p(Xp, Fp, b);
+            ck_assert_msg(nb == na, "instance %d order %d: %d poses vs %d", k, q, nb, na);
+            for (int i = 0; i < na; ++i) {
+                double te;
+                const double e = best_match(b, nb, a[i].R, a[i].t, 250.0, &te);
+                tu_worst_update(&wp, fmax(e, te));
+                ck_assert_msg(e < 1e-10 && te < 1e-10, "instance %d order %d pose %d: %.3e / %.3e", k, q, i, e, te);
+            }
+        }
+        {
+            const double sc = 16777216.0; /* 2^24: exact */
+            double Xs[9];
+            for (int e = 0; e < 9; ++e)
+                Xs[e] = X[e] * sc;
+            const int nb = cpose_p3p(Xs, F, b);
+            ck_assert_msg(nb == na, "instance %d scaled: %d poses vs %d", k, nb, na);
+            for (int i = 0; i < na; ++i) {
+                const double ts[3] = {a[i].t[0] * sc, a[i].t[1] * sc, a[i].t[2] * sc};
+                double te;
+                const double e = best_match(b, nb, a[i].R, ts, 250.0 * sc, &te);
+                tu_worst_update(&ws, fmax(e, te));
+                ck_assert_msg(e < 1e-10 && te < 1e-10, "instance %d scaled pose %d: %.3e / %.3e", k, i, e, te);
+            }
+        }
+        {
+            double Fb[9];
+            for (int e = 0; e < 9; ++e)
+                Fb[e] = F[e] * 1e150;
+            const int nb = cpose_p3p(X, Fb, b);
+            ck_assert_msg(nb == na, "instance %d bearings x 1e150: %d poses vs %d", k, nb, na);
+            for (int i = 0; i < na; ++i) {
+                double te;
+                const double e = best_match(b, nb, a[i].R, a[i].t, 250.0, &te);
+                tu_worst_update(&wb, fmax(e, te));
+                ck_assert_msg(e < 1e-10 && te < 1e-10, "instance %d bearings x 1e150 pose %d: %.3e / %.3e", k, i, e, te);
+            }
+        }
+    }
+    printf("p3p fast vs general route: %d instances, %d poses, all 6 orders and both general-route variants agree\n", nt,
+           total);
+    tu_worst_report(&wp);
+    tu_worst_report(&ws);
+    tu_worst_report(&wb);
 }
 END_TEST
 
@@ -631,6 +759,8 @@ int main(void)
     tcase_add_test(tc, test_validation_contract);
     tcase_add_test(tc, test_huge_coordinates);
     tcase_add_test(tc, test_random_bearings_vs_gp3p);
+    tcase_add_test(tc, test_fast_vs_general_route);
+    tcase_add_test(tc, test_tiny_coordinates);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }
