@@ -86,10 +86,11 @@ int cpose_lu_solve(const double *LU, int n, const int *piv, double *B, int nrhs)
  * V (may be NULL), n x n: column j is the unit-norm eigenvector of eigenvalue j when wi[j] == 0,
  * sign fixed by its largest-magnitude component being positive (columns of complex eigenvalues are
  * zero). Backward stable like dgeev: |lambda - lambda_dgeevx| <= 4e-15 ||A||_F / rcond_e(lambda),
- * residuals ||A v - lambda v|| <= 4e-14 ||A||_F even for graded matrices. Returns CPOSE_OK,
- * CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE or CPOSE_ERR_NO_CONVERGENCE (the QR iteration, or an
- * eigenvector whose residual stays above 1e-9 n ||A|| after inverse iteration: rare structured,
- * defective matrices found by fuzzing; no wrong vector is returned). */
+ * residuals ||A v - lambda v|| <= 4e-14 ||A||_F even for graded and defective matrices. Returns
+ * CPOSE_OK, CPOSE_ERR_INVALID_ARG, CPOSE_ERR_NONFINITE or CPOSE_ERR_NO_CONVERGENCE (the QR
+ * iteration did not converge; or, a safeguard that no known input reaches, an eigenvector whose
+ * residual stays above 1e-9 n ||A||_F after inverse iteration, which would mean a wrong
+ * eigenvalue: a status, never a wrong vector). */
 int cpose_eig(const double *A, int n, double *wr, double *wi, double *V);
 
 /* Symmetric eigenproblem, n <= CPOSE_SYMEIG_MAX_N (only the lower triangle is read).

@@ -6,7 +6,9 @@
  * 2. Householder reduction to upper Hessenberg form H = Z^T B Z, B = D^{-1} P^T A P D (Golub & Van Loan 7.4).
  * 3. Francis implicit double-shift QR (Golub & Van Loan Alg. 7.5.1/7.5.2) on the whole matrix, so
  *    the result is the real Schur form T = Z^T B Z with Z accumulated (only the active window
- *    when no eigenvectors are wanted); exceptional shifts every 10 iterations without deflation.
+ *    when no eigenvectors are wanted); a subdiagonal entry is dropped when it is below eps times
+ *    its local neighbourhood (never a global norm, see negligible_subdiag); exceptional shifts
+ *    every 10 iterations without deflation.
  *    Real 2x2 blocks are split by a rotation, so T is upper triangular except for 2x2 blocks of
  *    complex pairs.
  * 4. Real eigenvalue lambda = T_kk: back-substitution (T - lambda I) x = 0 with x_k = 1 on the
@@ -236,6 +238,46 @@ static void block2(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int p, int
 }
 
 /* ---- Francis double-shift QR to real Schur form ---------------------------- */
+/* Can the subdiagonal entry h[l][l-1] of the active window (rows ..hi) be set to zero? The yardstick
+ * is local, |h[l-1][l-1]| + |h[l][l]|, and where both diagonal entries are zero (nilpotent and
+ * companion-like windows) the neighbouring subdiagonals, as LAPACK dlahqr; never a norm of the
+ * whole matrix: the balancing scales the rows and columns of the blocks it isolated outside
+ * [lo, hi] without bound, so |H| says nothing about the window (fuzz finding 18: entries of 3e19
+ * outside a window of size 0.1 made eps |H| = 2e4, and the subdiagonal 0.1 between two zero
+ * diagonal entries was dropped, turning -1.17, 0.23 +- 0.14i into -1.41, 0.71, 0). Setting the
+ * entry to zero moves H by at most eps times its neighbourhood, a backward-stable perturbation. */
+static int negligible_subdiag(double h[NMAX][NMAX], int l, int hi)
+{
+    double tst = fabs(h[l - 1][l - 1]) + fabs(h[l][l]);
+    if (tst == 0.0) {
+        if (l >= 2) tst += fabs(h[l - 1][l - 2]);
+        if (l + 1 <= hi) tst += fabs(h[l + 1][l]);
+    }
+    return fabs(h[l][l - 1]) <= DBL_EPSILON * tst;
+}
+
+/* First column x of (H - s1 I)(H - s2 I) = H^2 - s H + t I for the window l..hi of H scaled by sc
+ * (only its direction matters): s1, s2 the eigenvalues of the trailing 2x2 (sum s, product t), or
+ * the exceptional shifts every 10 iterations without deflation. */
+static inline void shift_column(double h[NMAX][NMAX], int l, int hi, int iter, double sc, double x[3])
+{
+    double s, t;
+    if (iter % 10 == 0) {
+        double w = (fabs(h[hi][hi - 1]) + fabs(h[hi - 1][hi - 2])) * sc;
+        double y = h[hi][hi] * sc + 0.75 * w;
+        s = 2.0 * y;
+        t = y * y + 0.4375 * w * w;
+    } else {
+        double a = h[hi - 1][hi - 1] * sc, b = h[hi - 1][hi] * sc, c = h[hi][hi - 1] * sc, d = h[hi][hi] * sc;
+        s = a + d;
+        t = a * d - b * c;
+    }
+    double a = h[l][l] * sc, b = h[l][l + 1] * sc, c = h[l + 1][l] * sc, d = h[l + 1][l + 1] * sc;
+    x[0] = a * a + b * c - s * a + t;
+    x[1] = c * (a + d - s);
+    x[2] = c * (h[l + 2][l + 1] * sc);
+}
+
 static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int want, double *wr, double *wi)
 {
     double hnorm = 0.0;
@@ -251,9 +293,7 @@ static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int wan
         /* look for a negligible subdiagonal entry in the active window */
         int l = hi;
         while (l > 0) {
-            double s = fabs(h[l - 1][l - 1]) + fabs(h[l][l]);
-            if (s == 0.0) s = hnorm;
-            if (fabs(h[l][l - 1]) <= DBL_EPSILON * s) {
+            if (negligible_subdiag(h, l, hi)) {
                 h[l][l - 1] = 0.0;
                 break;
             }
@@ -274,22 +314,21 @@ static int francis_qr(double h[NMAX][NMAX], double z[NMAX][NMAX], int n, int wan
         }
         if (++total > total_max) return CPOSE_ERR_NO_CONVERGENCE;
         ++iter;
-        /* shifts: eigenvalues of the trailing 2x2 (sum s, product t), or exceptional ones */
-        double s, t;
-        if (iter % 10 == 0) {
-            double w = fabs(h[hi][hi - 1]) + fabs(h[hi - 1][hi - 2]);
-            double x = h[hi][hi] + 0.75 * w;
-            s = 2.0 * x;
-            t = x * x + 0.4375 * w * w;
-        } else {
-            s = h[hi - 1][hi - 1] + h[hi][hi];
-            t = h[hi - 1][hi - 1] * h[hi][hi] - h[hi - 1][hi] * h[hi][hi - 1];
-        }
-        /* first column of (H - s1 I)(H - s2 I) = H^2 - s H + t I */
         double x[3];
-        x[0] = h[l][l] * h[l][l] + h[l][l + 1] * h[l + 1][l] - s * h[l][l] + t;
-        x[1] = h[l + 1][l] * (h[l][l] + h[l + 1][l + 1] - s);
-        x[2] = h[l + 1][l] * h[l + 2][l + 1];
+        shift_column(h, l, hi, iter, 1.0, x);
+        if (!(fabs(x[0]) + fabs(x[1]) + fabs(x[2]) >= 0x1p-900)) {
+            /* A window of entries below ~1e-154 (graded or nearly rank-deficient matrices, e.g.
+             * all rows equal): the products underflow, the bulge is lost and the sweep does
+             * nothing (fuzz: NO_CONVERGENCE). Redo it on the window scaled by a power of two,
+             * which is exact, so x only changes direction where the unscaled one underflowed. */
+            double m = 0.0;
+            for (int i = l; i <= hi; ++i)
+                for (int j = i - 1; j <= hi; ++j)
+                    if (j >= l && fabs(h[i][j]) > m) m = fabs(h[i][j]);
+            int e;
+            frexp(m, &e);
+            shift_column(h, l, hi, iter, ldexp(1.0, e < -1000 ? 1000 : -e), x); /* 2^-e overflows past 2^1023 */
+        }
         for (int k = l; k <= hi - 2; ++k) {
             double v[3], beta, alpha;
             if (reflector(x, 3, v, &beta, &alpha)) {
@@ -394,7 +433,7 @@ static double residual_norm(double b[NMAX][NMAX], int n, double lambda, const do
  * small components of y by max(D)/min(D). When the residual in the original coordinates exceeds
  * the backward-stable level, refine by inverse iteration on B - lambda I (LU with partial pivoting,
  * zero pivots replaced by eps |B|); each step makes the residual ~ eps |B| |v|. If v is nearly
- * orthogonal to the true eigenvector (extreme grading), restart from a generic vector. */
+ * orthogonal to the true eigenvector (extreme grading), restart (see the starts below). */
 static double refine_eigvec(double b[NMAX][NMAX], int n, double bnorm, double lambda, double *v)
 {
     const double target = 4.0 * n * DBL_EPSILON * bnorm;
@@ -421,16 +460,26 @@ static double refine_eigvec(double b[NMAX][NMAX], int n, double bnorm, double la
         }
     }
     double z[NMAX];
-    for (int start = 0; start < 2 && !(res <= target); ++start) {
+    /* Starts: the Schur vector; then z = U^-1 e, e = (1, ..., 1) (the first step skips P and L, as
+     * dlaein): B - lambda I = P^T L U is singular to working precision, so U has a pivot ~ eps |B|
+     * and |(B - lambda I) z|_inf = |L e|_inf <= n while |z| ~ 1 / pivot, whatever the angle between the
+     * left and right eigenvectors (an ill-conditioned eigenvalue next to a Jordan block, where
+     * iterating from the Schur vector stalls at ~300 n eps |B|: fuzz finding 18's family); last a
+     * generic vector. */
+    for (int start = 0; start < 3 && !(res <= target); ++start) {
         if (start == 0)
             for (int i = 0; i < n; ++i) z[i] = v[i];
+        else if (start == 1)
+            for (int i = 0; i < n; ++i) z[i] = 1.0;
         else /* generic start: no special relation to the coordinate axes */
             for (int i = 0; i < n; ++i) z[i] = 1.0 + 0.61803398874989485 * i - (double)((i * 7) % 5) / 3.0;
         for (int it = 0; it < 3; ++it) {
-            for (int k = 0; k < n; ++k)
-                if (piv[k] != k) { double t = z[k]; z[k] = z[piv[k]]; z[piv[k]] = t; }
-            for (int i = 1; i < n; ++i)
-                for (int j = 0; j < i; ++j) z[i] -= m[i][j] * z[j];
+            if (start != 1 || it > 0) {
+                for (int k = 0; k < n; ++k)
+                    if (piv[k] != k) { double t = z[k]; z[k] = z[piv[k]]; z[piv[k]] = t; }
+                for (int i = 1; i < n; ++i)
+                    for (int j = 0; j < i; ++j) z[i] -= m[i][j] * z[j];
+            }
             for (int i = n - 1; i >= 0; --i) {
                 for (int j = i + 1; j < n; ++j) z[i] -= m[i][j] * z[j];
                 z[i] /= m[i][i];
@@ -470,9 +519,10 @@ int cpose_eig(const double *A, int n, double *wr, double *wi, double *V)
         for (int j = 0; j < n; ++j) {
             double a = A[i * n + j] / scale;
             /* Entries below eps^2 max|a_ij| are zero to the backward error (n^2 of them move A by
-             * < n eps^2 |A|); left in, they steer the balancing: scalings of 2^+-500 that make them
-             * O(1) leave a matrix whose backward error, mapped back, is O(|A|) (fuzz: eigenvector
-             * residuals 0.1-0.35 |A| for O(1) matrices with entries of 1e-300 and subnormals). */
+             * < n eps^2 |A|); left in, they steer the balancing to scalings of 2^+-500 (fuzz finding
+             * 17: O(1) matrices with entries of 1e-300 and subnormals). What went wrong there was
+             * the old deflation test, which those scalings defeated (negligible_subdiag, finding
+             * 18); the cutoff stays, a free backward-stable step that keeps such scalings out. */
             if (fabs(a) < DBL_EPSILON * DBL_EPSILON) a = 0.0;
             b[i][j] = h[i][j] = a;
             bnorm += b[i][j] * b[i][j];
@@ -495,9 +545,11 @@ int cpose_eig(const double *A, int n, double *wr, double *wi, double *V)
                 continue;
             }
             real_eigvec(h, z, n, k, dscale, perm, tnorm, col);
-            /* A residual still far above the backward-stable level after the refinement means the
-             * eigenvector is wrong (fuzz: structured 16x16 matrices, 0.13 |A|): say so rather than
-             * return it (1e-9 n |B|: legitimate vectors, defective eigenvalues included, are at ~eps) */
+            /* Backstop, not reached by any known input: the residual is the backward error of the
+             * pair (lambda, v), and inverse iteration brings it to ~n eps |B| for any lambda that is
+             * an eigenvalue of a nearby matrix, defective ones included (measured <= 1.5e-14 |B|);
+             * a residual above 1e-9 n |B| would mean lambda itself is wrong, as it was before the
+             * local deflation test (fuzz finding 18: 0.13 |A|): a status rather than a wrong vector. */
             if (!(refine_eigvec(b, n, bnorm, h[k][k], col) <= 1e-9 * n * bnorm)) return CPOSE_ERR_NO_CONVERGENCE;
             /* sign convention: largest-magnitude component positive */
             int im = 0;

@@ -307,6 +307,80 @@ START_TEST(test_eig_tiny_entries)
 }
 END_TEST
 
+/* cpose_eig on a structured 16x16 O(1) matrix (fuzz_linalg, entry eig, regressions/linalg/
+ * eig-structured-1169101d; 11-fold defective eigenvalue 0, geometric multiplicity 4): the QR
+ * deflation test fell back on eps times the norm of the whole Hessenberg matrix where two diagonal
+ * entries were zero, and the balancing had grown entries outside the active window to 3e19, so the
+ * subdiagonal 0.1 of the block of -1.17, 0.23 +- 0.14i was dropped: eigenvalues -1.41, 0.71, 0 with
+ * success (values only), and an eigenvector with residual 0.13 |A| (then NO_CONVERGENCE). Oracle:
+ * the power sums sum_j lambda_j^k = tr(A^k), k = 1..4, which a backward-stable eigenvalue set meets
+ * to ~k n eps ||A||_F^k, defective eigenvalues included; and the eigenpair residuals of linalg.h. */
+START_TEST(test_eig_structured_deflation)
+{
+    enum { N = 16 };
+    static const struct { int i, j; double v; } ent[] = {
+        {0, 5, -0.86928957279233399}, {1, 11, -2.3334428807713552}, {1, 15, -0.44671852454358096},
+        {2, 0, -0.0066897530496032049}, {2, 1, -0.25654461496802716}, {2, 2, -0.7052424521621139},
+        {2, 3, -0.53882961589185885}, {2, 4, 0.99999999999999989}, {2, 5, 0.99999999999999989},
+        {2, 6, 0.99999999999999989}, {2, 7, 0.99999999999999989}, {2, 9, -2.2250738585072014e-308},
+        {3, 6, -0.52331230948920626}, {3, 7, -0.32642518924533814}, {4, 8, 0.0}, {4, 9, 0.0}, {4, 10, 0.0},
+        {4, 11, 0.87339903920701678}, {5, 9, 0.0}, {5, 10, 0.0}, {5, 11, 0.0}, {5, 12, 1.053692769324702},
+        {5, 13, 0.99999999999999989}, {5, 14, 0.99999999999999989}, {5, 15, 0.99999999999999989},
+        {6, 0, 0.99999999999999989}, {6, 1, 0.99999999999999989}, {6, 2, 0.99999999999999989},
+        {6, 3, 0.99999999999999989}, {6, 4, 0.0}, {6, 5, 0.0}, {6, 6, 0.0}, {6, 7, 0.0}, {6, 8, 0.0},
+        {6, 9, 0.0}, {6, 10, 0.0}, {6, 11, 0.0}, {6, 12, 0.99999999999999989}, {6, 13, 0.99999999999999989},
+        {6, 14, 0.99999999999999989}, {6, 15, 0.99999999999999989}, {7, 0, 0.99999999999999989},
+        {7, 1, 0.99999999999999989}, {7, 2, 9.9999999999999997e-155}, {9, 3, -2.2250738585072014e-308},
+        {9, 7, -1.4109138321276657}, {9, 8, -7.25}, {10, 7, 10.375}, {12, 11, 2}, {12, 12, 0.4017213414728158},
+        {12, 13, -1e-300}, {12, 14, 0.0}, {12, 15, 0.0}, {13, 0, 0.0}, {13, 1, 0.0}, {13, 2, 0.0},
+        {13, 3, 0.0}, {13, 4, 0.0}, {13, 11, -1}, {13, 12, 5e-324}, {13, 13, -0.71779283616872425},
+        {14, 5, 9.9999999999999998e-17}, {14, 11, -2.2250738585072014e-308}};
+    double A[N * N], P[N * N], Q[N * N], wr[N], wi[N], wr2[N], wi2[N], V[N * N], fro = 0.0;
+    for (int i = 0; i < N * N; ++i) A[i] = -5e-324; /* the fuzz fill: the rest are -DBL_TRUE_MIN */
+    for (size_t e = 0; e < sizeof ent / sizeof ent[0]; ++e) A[N * ent[e].i + ent[e].j] = ent[e].v;
+    for (int i = 0; i < N * N; ++i) fro += A[i] * A[i];
+    fro = sqrt(fro);
+    ck_assert_int_eq(cpose_eig(A, N, wr, wi, NULL), CPOSE_OK);
+    ck_assert_int_eq(cpose_eig(A, N, wr2, wi2, V), CPOSE_OK);
+    for (int j = 0; j < N; ++j) ck_assert(wr2[j] == wr[j] && wi2[j] == wi[j]);
+    memcpy(P, A, sizeof P); /* P = A^k */
+    for (int k = 1; k <= 4; ++k) {
+        if (k > 1) {
+            for (int i = 0; i < N; ++i)
+                for (int j = 0; j < N; ++j) {
+                    double s = 0.0;
+                    for (int l = 0; l < N; ++l) s += P[N * i + l] * A[N * l + j];
+                    Q[N * i + j] = s;
+                }
+            memcpy(P, Q, sizeof P);
+        }
+        double tr = 0.0, sum = 0.0;
+        for (int i = 0; i < N; ++i) tr += P[N * i + i];
+        for (int j = 0; j < N; ++j) { /* Re (wr + i wi)^k */
+            double re = 1.0, im = 0.0;
+            for (int p = 0; p < k; ++p) {
+                double t = re * wr[j] - im * wi[j];
+                im = re * wi[j] + im * wr[j];
+                re = t;
+            }
+            sum += re;
+        }
+        ck_assert_msg(fabs(sum - tr) <= 10.0 * k * N * DBL_EPSILON * pow(fro, k),
+                      "power sum k = %d: sum lambda^k %.17g, tr A^k %.17g", k, sum, tr);
+    }
+    for (int j = 0; j < N; ++j) {
+        if (wi[j] != 0.0) continue;
+        double r2 = 0.0;
+        for (int i = 0; i < N; ++i) {
+            double s = -wr[j] * V[N * i + j];
+            for (int k = 0; k < N; ++k) s += A[N * i + k] * V[N * k + j];
+            r2 += s * s;
+        }
+        ck_assert_msg(sqrt(r2) <= 4e-14 * fro, "eigenpair %d (lambda %.17g): residual %.3e", j, wr[j], sqrt(r2));
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("fuzz_regressions");
@@ -320,6 +394,7 @@ int main(void)
     tcase_add_test(tc, test_gp3p_pep14_singular_status);
     tcase_add_test(tc, test_gp3p_overflowing_moment);
     tcase_add_test(tc, test_eig_tiny_entries);
+    tcase_add_test(tc, test_eig_structured_deflation);
     suite_add_tcase(s, tc);
     return tu_run_suite(s);
 }

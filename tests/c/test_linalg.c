@@ -768,6 +768,132 @@ START_TEST(test_eig)
 }
 END_TEST
 
+/* Power sums sum_j Re((wr_j + i wi_j) / m)^k against tr(B^k), B = A / m, k = 1..kmax, in units of
+ * k n eps ||B||_F^k (the error of any eigenvalue set exact for B + E, ||E|| ~ n eps ||B||_F). */
+static double power_sum_err(const double *A, int n, const double *wr, const double *wi, int kmax)
+{
+    static double B[256], P[256], Q[256];
+    const double m = tu_maxabs(A, n * n) > 0.0 ? tu_maxabs(A, n * n) : 1.0;
+    for (int i = 0; i < n * n; ++i) B[i] = A[i] / m;
+    const double nB = tu_fro(B, n * n) > 0.0 ? tu_fro(B, n * n) : 1.0;
+    double worst = 0.0;
+    memcpy(P, B, sizeof(double) * n * n); /* P = B^k */
+    for (int k = 1; k <= kmax; ++k) {
+        if (k > 1) {
+            matmul(P, B, n, n, n, Q);
+            memcpy(P, Q, sizeof(double) * n * n);
+        }
+        double tr = 0.0, sum = 0.0;
+        for (int i = 0; i < n; ++i) tr += P[i * n + i];
+        for (int j = 0; j < n; ++j) {
+            double re = 1.0, im = 0.0, a = wr[j] / m, b = wi[j] / m;
+            for (int p = 0; p < k; ++p) {
+                double s = re * a - im * b;
+                im = re * b + im * a;
+                re = s;
+            }
+            sum += re;
+        }
+        worst = fmax(worst, fabs(sum - tr) / (k * n * EPS * pow(nB, k)));
+    }
+    return worst;
+}
+
+/* Matrices whose rows are all equal (rank 1, eigenvalue sum(r) and 0 of multiplicity n - 1, a
+ * well-conditioned problem): a window of the Hessenberg form with entries of 1e-160 ... 1e-190,
+ * where the first column of the double-shift polynomial underflowed and the QR sweep did nothing
+ * until CPOSE_ERR_NO_CONVERGENCE (fuzz corpus of the finding-18 session: 3 of 371 inputs; about 1
+ * in 1000 random such matrices). Two corpus rows verbatim, then random ones. */
+START_TEST(test_eig_equal_rows)
+{
+    static const double row16[16] = {
+        -75478.483523664778, 145383.9109059608, -10133.384689186982, 270083.78648710641, -33024.936218814888,
+        34962.960417875867, -15237.298552112368, 94028.408238959935, 337791.57941506401, -65311.438693796918,
+        171580.95258318042, 139258.55386463777, -63912.938730365408, 45215.14234059344, 134247.49954331751,
+        -36147.701259848116};
+    static const double row15[15] = {
+        1073741801.6216562, 25.280200529086198, 47.407058671821197, 25.346272068090315, 6.2057425227573102,
+        -33.223029549394397, -8.2056492956255997, -10.664577161571565, -11.240913503013735, 39.509137304634727,
+        3.9080207711951287, -1.3901717904630042, 65561.919335693019, -13.013876901779055, 14.615014016257968};
+    tu_rng g;
+    tu_seed(&g, 1000);
+    tu_worst wps = { "eig equal rows: |sum lambda^k - tr B^k| / (k n eps ||B||_F^k)", 0, 0 };
+    tu_worst wres = { "eig equal rows: real-eigenvector residual / ||A||_F", 0, 0 };
+    static double A[256], V[256];
+    double wr[16], wi[16], wr2[16], wi2[16], r[16];
+    for (int t = 0, nt = tu_trials(20000); t < nt; ++t) {
+        int n = t == 0 ? 16 : t == 1 ? 15 : 2 + t % 15;
+        const double sc = pow(10.0, tu_range(&g, -3, 3));
+        for (int j = 0; j < n; ++j) r[j] = t == 0 ? row16[j] : t == 1 ? row15[j] : tu_normal(&g) * sc;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) A[i * n + j] = r[j];
+        ck_assert_msg(cpose_eig(A, n, wr, wi, V) == CPOSE_OK, "trial %d (n %d): status", t, n);
+        ck_assert_int_eq(cpose_eig(A, n, wr2, wi2, NULL), CPOSE_OK);
+        for (int k = 0; k < n; ++k) ck_assert(wr2[k] == wr[k] && wi2[k] == wi[k]);
+        double e = power_sum_err(A, n, wr, wi, 3);
+        tu_worst_update(&wps, e);
+        ck_assert_msg(e < 10.0, "trial %d: power sums off by %g k n eps ||B||^k", t, e);
+        double res = eig_residual(A, n, wr, wi, V);
+        tu_worst_update(&wres, res);
+        ck_assert_msg(res <= 4e-14, "trial %d: eigenvector residual %g ||A||_F", t, res);
+    }
+    tu_worst_report(&wps);
+    tu_worst_report(&wres);
+}
+END_TEST
+
+/* Structured 16x16 matrices of fuzz finding 18 (support of regressions/linalg/eig-structured-*:
+ * 'x' O(1), 't' small, '.' zero; eigenvalue 0 of multiplicity 11 with 4 eigenvectors, zero diagonal
+ * entries in the Hessenberg form, balancing that isolates 9 eigenvalues). The deflation test that
+ * fell back on eps |H| (whole matrix) returned wrong eigenvalues with success on 7% of them. Oracle
+ * without LAPACK: the power sums sum_j lambda_j^k = tr(B^k), B = A / max|a_ij|, k = 1..4, which any
+ * eigenvalue set exact for B + E, ||E|| ~ n eps ||B||_F, meets to ~k n eps ||B||_F^k, defective
+ * eigenvalues included. The dgeev comparison is in test_linalg_lapacke.c. */
+static const char *const fuzz18_pattern[16] = {
+    ".....x..........", "...........x...x", "txxxxxxx........", "......xx........",
+    "...........x....", "............xxxx", "xxxx........xxxx", "xx..............",
+    "................", ".......xx.......", ".......x........", "................",
+    "...........xx...", "...........x.x..", ".....t..........", "................"};
+
+START_TEST(test_eig_structured_power_sums)
+{
+    enum { N = 16 };
+    tu_rng g;
+    tu_seed(&g, 18);
+    tu_worst wps = { "eig structured 16x16: |sum lambda^k - tr B^k| / (k n eps ||B||_F^k)", 0, 0 };
+    tu_worst wres = { "eig structured 16x16: real-eigenvector residual / ||A||_F", 0, 0 };
+    static double A[N * N], V[N * N];
+    double wr[N], wi[N], wr2[N], wi2[N];
+    for (int t = 0, nt = tu_trials(2000); t < nt; ++t) {
+        int perm[N];
+        for (int i = 0; i < N; ++i) perm[i] = i;
+        for (int i = N - 1; i > 0; --i) {
+            int j = (int)(tu_next(&g) % (uint64_t)(i + 1)), q = perm[i];
+            perm[i] = perm[j];
+            perm[j] = q;
+        }
+        const double rep = tu_normal(&g);
+        for (int i = 0; i < N; ++i)
+            for (int j = 0; j < N; ++j) {
+                char c = fuzz18_pattern[perm[i]][perm[j]];
+                A[i * N + j] = c == 'x' ? (tu_uniform(&g) < 0.4 ? rep : tu_normal(&g))
+                             : c == 't' ? (tu_uniform(&g) < 0.5 ? 1e-3 : 1e-16) * tu_normal(&g) : 0.0;
+            }
+        ck_assert_int_eq(cpose_eig(A, N, wr, wi, V), CPOSE_OK);
+        ck_assert_int_eq(cpose_eig(A, N, wr2, wi2, NULL), CPOSE_OK);
+        for (int k = 0; k < N; ++k) ck_assert(wr2[k] == wr[k] && wi2[k] == wi[k]);
+        double e = power_sum_err(A, N, wr, wi, 4);
+        tu_worst_update(&wps, e);
+        ck_assert_msg(e < 10.0, "trial %d: power sums off by %g k n eps ||B||^k", t, e);
+        double r = eig_residual(A, N, wr, wi, V);
+        tu_worst_update(&wres, r);
+        ck_assert_msg(r <= 4e-14, "trial %d: eigenvector residual %g ||A||_F", t, r);
+    }
+    tu_worst_report(&wps);
+    tu_worst_report(&wres);
+}
+END_TEST
+
 static Suite *linalg_suite(void)
 {
     Suite *s = suite_create("linalg");
@@ -783,6 +909,8 @@ static Suite *linalg_suite(void)
     tcase_add_test(tc, test_svd_nullspace);
     tcase_add_test(tc, test_lu);
     tcase_add_test(tc, test_eig);
+    tcase_add_test(tc, test_eig_structured_power_sums);
+    tcase_add_test(tc, test_eig_equal_rows);
     suite_add_tcase(s, tc);
     return s;
 }

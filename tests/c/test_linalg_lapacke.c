@@ -566,6 +566,118 @@ START_TEST(test_eig_vs_dgeev)
 }
 END_TEST
 
+/* ---- cpose_eig on the structured family of fuzz finding 18 vs dgeev ------------------------ */
+
+/* Support of the fuzz input regressions/linalg/eig-structured-1169101d: 'x' an O(1) entry, 't' a
+ * small one (1e-3..1e-154 of the others), '.' zero (or a subnormal). Its eigenvalue 0 is 11-fold
+ * with 4 eigenvectors (Jordan blocks); several diagonal entries of the Hessenberg form are zero and
+ * the balancing isolates 9 eigenvalues and grades the rest, the setting of the deflation bug. */
+static const char *const fuzz18_pattern[16] = {
+    ".....x..........", "...........x...x", "txxxxxxx........", "......xx........",
+    "...........x....", "............xxxx", "xxxx........xxxx", "xx..............",
+    "................", ".......xx.......", ".......x........", "................",
+    "...........xx...", "...........x.x..", ".....t..........", "................"};
+
+/* sigma_min(A - (a + ib) I) through the real 2n x 2n embedding [[A - a, b], [-b, A - a]] (whose
+ * singular values are those of A - lambda I, each twice): the backward error of lambda alone, also
+ * for a defective eigenvalue, whose error to the exact one is ~ eps^(1/k) */
+static double eig_backward_error(const double *A, int n, double a, double b)
+{
+    static double M[32 * 32];
+    double s[32], sup[32];
+    const int m = 2 * n;
+    memset(M, 0, sizeof(double) * m * m);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) M[i * m + j] = M[(i + n) * m + j + n] = A[i * n + j];
+    for (int i = 0; i < n; ++i) {
+        M[i * m + i] -= a;
+        M[(i + n) * m + i + n] -= a;
+        M[i * m + i + n] = b;
+        M[(i + n) * m + i] = -b;
+    }
+    ck_assert_int_eq(LAPACKE_dgesvd(LAPACK_ROW_MAJOR, 'N', 'N', m, m, M, m, s, NULL, 1, NULL, 1, sup), 0);
+    return s[m - 1];
+}
+
+/* Random members of the family: the pattern under a random symmetric permutation, 'x' entries
+ * Gaussian or (40%) one repeated value, 't' entries of 1e-3, 1e-16 or 1e-154, '.' zero or (10%)
+ * +-DBL_TRUE_MIN, the whole scaled by 10^[-3, 3]; trial 0 is the fuzz input's own pattern. The
+ * previous deflation test gave wrong eigenvalues (backward error up to 2e13 n eps ||A||) on 7% of
+ * these, and NO_CONVERGENCE (eigenvector) on 5%. */
+START_TEST(test_eig_structured_family_vs_dgeev)
+{
+    enum { N = 16 };
+    tu_rng g;
+    tu_seed(&g, 1169101);
+    tu_worst wbe = { "eig structured 16x16: sigma_min(A - lambda I) / (n eps ||A||_F)", 0, 0 };
+    tu_worst wev = { "eig structured 16x16 vs dgeevx: |lambda - lambda_lapack| rcond_e / (n eps ||A||_F)", 0, 0 };
+    tu_worst wres = { "eig structured 16x16: residual / ||A||_F (cpose)", 0, 0 };
+    tu_worst wresl = { "eig structured 16x16: residual / ||A||_F (dgeev, for scale)", 0, 0 };
+    static double A[N * N], L[N * N], V[N * N], VL[N * N], VR[N * N];
+    double wr[N], wi[N], wr2[N], wi2[N], lr[N], li[N], scale[N], rconde[N], rcondv[N], err[N], abnrm;
+    lapack_int ilo, ihi;
+    for (int t = 0, nt = tu_trials(1500); t < nt; ++t) {
+        int perm[N];
+        for (int i = 0; i < N; ++i) perm[i] = i;
+        for (int i = N - 1; i > 0 && t > 0; --i) {
+            int j = (int)(tu_next(&g) % (uint64_t)(i + 1)), q = perm[i];
+            perm[i] = perm[j];
+            perm[j] = q;
+        }
+        const double rep = tu_normal(&g), sc = pow(10.0, tu_range(&g, -3, 3));
+        static const double small[3] = { 1e-3, 1e-16, 1e-154 };
+        for (int i = 0; i < N; ++i)
+            for (int j = 0; j < N; ++j) {
+                char c = fuzz18_pattern[perm[i]][perm[j]];
+                double v = 0.0;
+                if (c == 'x') v = tu_uniform(&g) < 0.4 ? rep : tu_normal(&g);
+                else if (c == 't') v = small[tu_next(&g) % 3] * tu_normal(&g);
+                else if (tu_uniform(&g) < 0.1) v = tu_uniform(&g) < 0.5 ? -4.9406564584124654e-324 : 4.9406564584124654e-324;
+                A[i * N + j] = v * sc;
+            }
+        ck_assert_int_eq(cpose_eig(A, N, wr, wi, V), CPOSE_OK);
+        ck_assert_int_eq(cpose_eig(A, N, wr2, wi2, NULL), CPOSE_OK);
+        for (int k = 0; k < N; ++k) ck_assert(wr2[k] == wr[k] && wi2[k] == wi[k]);
+        const double nA = tu_fro(A, N * N);
+        /* every eigenvalue, the defective ones included, is exact for some A + E, ||E|| ~ n eps ||A|| */
+        for (int k = 0; k < N; ++k) {
+            double be = eig_backward_error(A, N, wr[k], wi[k]) / (N * EPS * nA);
+            tu_worst_update(&wbe, be);
+            ck_assert_msg(be < 10.0, "trial %d: eigenvalue %d (%g%+gi) has backward error %g n eps ||A||", t, k, wr[k],
+                          wi[k], be);
+        }
+        /* the same multiset as dgeevx where the first-order bound holds (conditions of A itself) */
+        memcpy(L, A, sizeof L);
+        ck_assert_int_eq(LAPACKE_dgeevx(LAPACK_ROW_MAJOR, 'N', 'V', 'V', 'B', N, L, N, lr, li, VL, N, VR, N, &ilo,
+                                        &ihi, scale, &abnrm, rconde, rcondv), 0);
+        match(wr, wi, lr, li, N, err);
+        for (int j = 0; j < N; ++j) {
+            if (rconde[j] <= 1e-6) continue; /* the defective cluster: covered by the backward error */
+            double e = err[j] * rconde[j] / (N * EPS * nA);
+            tu_worst_update(&wev, e);
+            ck_assert_msg(e < 200.0, "trial %d: eigenvalue %g%+gi off dgeevx by %g (rcond %g)", t, lr[j], li[j],
+                          err[j], rconde[j]);
+        }
+        /* eigenvectors: unit, and the residual bound of linalg.h */
+        double r = residual(A, N, wr, wi, V, N);
+        tu_worst_update(&wres, r);
+        ck_assert_msg(r <= 4e-14, "trial %d: eigenvector residual %g ||A||_F", t, r);
+        for (int k = 0; k < N; ++k) {
+            double s = 0.0;
+            for (int i = 0; i < N; ++i) s += V[i * N + k] * V[i * N + k];
+            ck_assert(wi[k] != 0.0 ? s == 0.0 : fabs(s - 1.0) < 1e-14);
+        }
+        memcpy(L, A, sizeof L);
+        ck_assert_int_eq(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', N, L, N, lr, li, VL, N, VR, N), 0);
+        tu_worst_update(&wresl, residual(A, N, lr, li, VR, N));
+    }
+    tu_worst_report(&wbe);
+    tu_worst_report(&wev);
+    tu_worst_report(&wres);
+    tu_worst_report(&wresl);
+}
+END_TEST
+
 /* ---- the LAPACKE backend of sym_eig agrees with the core kernel ------------------------ */
 
 START_TEST(test_sym_eig_lapacke_backend)
@@ -607,6 +719,7 @@ static Suite *linalg_lapacke_suite(void)
     tcase_add_test(tc, test_svd_vs_dgesvd);
     tcase_add_test(tc, test_lu_vs_dgetrf);
     tcase_add_test(tc, test_eig_vs_dgeev);
+    tcase_add_test(tc, test_eig_structured_family_vs_dgeev);
     tcase_add_test(tc, test_sym_eig_lapacke_backend);
     suite_add_tcase(s, tc);
     return s;
