@@ -14,11 +14,13 @@
  *    the same isometric (a, b, c), F1..F4 never formed), step 3 by the octic (quadrics_octic.c, roots
  *    polished to rounding there), step 4 directly on the known plane from the three camera points
  *    H p_i (R e = H e / lambda for in-plane directions, closed-form Procrustes, as
- *    cpose_homography_decompose_known_plane does from H). 11x fewer instructions than PEP14
- *    (12.6k vs 144k), the same solution sets, the same failures (0 in 1e5); median rotation error
- *    1.06e-15 against 9.2e-16 for PEP14, the difference being PEP14's polish of every pose
- *    (CPOSE_GP3P_POLISH here; tools/bench/results/gp3p.md). Option bits that change the route
- *    (SVD null space, Ma's step 4) take the generic gp3p_solve with the octic.
+ *    cpose_homography_decompose_known_plane does from H), the incidences proved by a bound from the
+ *    construction (exactly evaluated only where it does not settle them). 13x fewer instructions
+ *    than PEP14 (11.1k vs 144k per call; PoseLib's gp3p 11.3k), the same solution sets, the same
+ *    failures (0 in 1e5); median rotation error 1.02e-15 against 9.2e-16 for PEP14, the difference
+ *    being PEP14's polish of every pose (CPOSE_GP3P_POLISH here; tools/bench/results/gp3p.md,
+ *    "gP3P, session 3"). Option bits that change the route (SVD null space, Ma's step 4) take the
+ *    generic gp3p_solve with the octic.
  *
  * Hardening, each for a measured reason (tools/bench/results/gp3p.md):
  *  - Frames. The world frame is moved to the centroid of the points, scaled by their RMS spread s, and
@@ -132,12 +134,14 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
 
     /* lines: unit directions, moments scaled alike; Plücker condition d.m = 0 to rounding */
     int central = 1;
+    double ddev = 0.0;
     for (int i = 0; i < 3; ++i) {
         const double *d = dirs + 3 * i, *m = moms + 3 * i;
         double dn = sqrt(cpose__vec3_dot(d, d));
         if (!(dn > 0.0) || !isfinite(dn)) return CPOSE_ERR_DEGENERATE;
         const double rd = 1.0 / dn;
         double du[3] = { d[0] * rd, d[1] * rd, d[2] * rd };
+        ddev = GP3P_MAX(ddev, fabs(cpose__vec3_dot(du, du) - 1.0)); /* |d|^2 under- or overflowed */
         double mu[3] = { m[0] * rd, m[1] * rd, m[2] * rd };
         double mn = sqrt(cpose__vec3_dot(mu, mu));
         if (!isfinite(mn)) {
@@ -156,6 +160,7 @@ int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const doub
         }
         if (mn != 0.0) central = 0;
     }
+    f->ddev = ddev;
     /* all three directions parallel: translation along them is free */
     {
         double c12[3], c13[3], c23[3];
@@ -336,29 +341,48 @@ void cpose__gp3p_quadric_coeffs(const cpose__gp3p_frame *f, double F[4][9], doub
     }
 }
 
-/* Quadric of the pair (a, b), q = p_a - p_b (see cpose__gp3p_depth_space); inline with constant a < b so
- * the zeros of V (upper triangular) fold away. */
-static inline void depth_quadric(const double *p, const double *d, const double *x, const double (*V)[3],
-                                 const double *c4, int a, int b, double kj[10])
+/* Quadric of the pair (a, b), q = p_a - p_b (see cpose__gp3p_depth_space), from W[i] = (V[i][0..2],
+ * c4[i]) (V upper triangular: the zeros fold in exactly). Component r of the four vectors u_l = F_l q,
+ * U = (u_0, u_1 | u_2, u_3) = W[a] d_a[r] - W[b] d_b[r] + (0, 0 | 0, x_a[r] - x_b[r]), two lanes at a
+ * time, and the ten Gram entries as five lane pairs (u0 u0, u1 u1), (u2 u2, u3 u3), (u0 u2, u1 u3),
+ * (u0 u3, u1 u2), (u0 u1, u2 u3) summed over r: the same products and sums, in the same order, as the
+ * 3-vector dot products. */
+static inline void depth_quadric(const double *p, const double *d, const double *x, const double (*W)[4], int a,
+                                 int b, double kj[10])
 {
     const double *da = d + 3 * a, *db = d + 3 * b;
-    double q[3], u[4][3];
-    for (int r = 0; r < 3; ++r) {
-        q[r] = p[3 * a + r] - p[3 * b + r];
-        for (int l = 0; l < 3; ++l) u[l][r] = (a <= l ? V[a][l] * da[r] : 0.0) - (b <= l ? V[b][l] * db[r] : 0.0);
-        u[3][r] = c4[a] * da[r] - c4[b] * db[r] + (x[3 * a + r] - x[3 * b + r]);
-    }
+    double q[3];
+    for (int r = 0; r < 3; ++r) q[r] = p[3 * a + r] - p[3 * b + r];
     const double qq = cpose__vec3_dot(q, q);
-    kj[0] = cpose__vec3_dot(u[0], u[0]) / qq;
-    kj[1] = cpose__vec3_dot(u[1], u[1]) / qq;
-    kj[2] = cpose__vec3_dot(u[2], u[2]) / qq;
-    kj[3] = 2.0 * cpose__vec3_dot(u[0], u[1]) / qq;
-    kj[4] = 2.0 * cpose__vec3_dot(u[0], u[2]) / qq;
-    kj[5] = 2.0 * cpose__vec3_dot(u[1], u[2]) / qq;
-    kj[6] = 2.0 * cpose__vec3_dot(u[0], u[3]) / qq;
-    kj[7] = 2.0 * cpose__vec3_dot(u[1], u[3]) / qq;
-    kj[8] = 2.0 * cpose__vec3_dot(u[2], u[3]) / qq;
-    kj[9] = cpose__vec3_dot(u[3], u[3]) / qq - 1.0;
+    const cpose__v2 wal = cpose__v2_ld(W[a]), wah = cpose__v2_ld(W[a] + 2), wbl = cpose__v2_ld(W[b]),
+                    wbh = cpose__v2_ld(W[b] + 2);
+    cpose__v2 A = cpose__v2_set(0.0, 0.0), B = A, C = A, D = A, F = A;
+    for (int r = 0; r < 3; ++r) {
+        const cpose__v2 ar = cpose__v2_set(da[r], da[r]), br = cpose__v2_set(db[r], db[r]);
+        const cpose__v2 lo = cpose__v2_sub(cpose__v2_mul(wal, ar), cpose__v2_mul(wbl, br));
+        cpose__v2 hi = cpose__v2_sub(cpose__v2_mul(wah, ar), cpose__v2_mul(wbh, br));
+        hi = cpose__v2_add(hi, cpose__v2_set(0.0, x[3 * a + r] - x[3 * b + r]));
+        const double l0 = cpose__v2_lo(lo), l1 = cpose__v2_hi(lo), h0 = cpose__v2_lo(hi), h1 = cpose__v2_hi(hi);
+        const cpose__v2 a2 = cpose__v2_mul(lo, lo), b2 = cpose__v2_mul(hi, hi), c2 = cpose__v2_mul(lo, hi),
+                        d2 = cpose__v2_mul(lo, cpose__v2_set(h1, h0)),
+                        f2 = cpose__v2_mul(cpose__v2_set(l0, h0), cpose__v2_set(l1, h1));
+        if (r == 0)
+            A = a2, B = b2, C = c2, D = d2, F = f2;
+        else
+            A = cpose__v2_add(A, a2), B = cpose__v2_add(B, b2), C = cpose__v2_add(C, c2), D = cpose__v2_add(D, d2),
+            F = cpose__v2_add(F, f2);
+    }
+    /* eq. 29-30 with the transposes restored, divided by |q|^2: k = (|u0|^2, |u1|^2, |u2|^2, 2 u0.u1,
+     * 2 u0.u2, 2 u1.u2, 2 u0.u3, 2 u1.u3, 2 u2.u3, |u3|^2 - 1) */
+    const cpose__v2 Q = cpose__v2_set(qq, qq), one2 = cpose__v2_set(1.0, 2.0), two1 = cpose__v2_set(2.0, 1.0),
+                    two = cpose__v2_set(2.0, 2.0);
+    cpose__v2_st(kj, cpose__v2_div(A, Q));
+    cpose__v2_st(kj + 2, cpose__v2_div(cpose__v2_mul(cpose__v2_set(cpose__v2_lo(B), cpose__v2_lo(F)), one2), Q));
+    cpose__v2_st(kj + 4, cpose__v2_div(cpose__v2_mul(cpose__v2_set(cpose__v2_lo(C), cpose__v2_hi(D)), two), Q));
+    cpose__v2_st(kj + 6, cpose__v2_div(cpose__v2_mul(cpose__v2_set(cpose__v2_lo(D), cpose__v2_hi(C)), two), Q));
+    cpose__v2_st(kj + 8, cpose__v2_sub(cpose__v2_div(cpose__v2_mul(cpose__v2_set(cpose__v2_hi(F), cpose__v2_hi(B)),
+                                                                    two1), Q),
+                                       cpose__v2_set(0.0, 1.0)));
 }
 
 /* Steps 1-2 of the fast route in the coordinates the closed form provides (Sec. V-A3): H p_i = x_i +
@@ -434,9 +458,11 @@ int cpose__gp3p_depth_space(const cpose__gp3p_frame *f, cpose__gp3p_depths *D, d
     V[0][2] = -(L[1][0] * V[1][2] + L[2][0] * V[2][2]) * V[0][0];
     for (int i = 0; i < 3; ++i) D->c4[i] = -(V[i][0] * L[3][0] + V[i][1] * L[3][1] + V[i][2] * L[3][2]);
     /* eq. 29-30 with the transposes restored: Gram matrix of u_l = F_l q, divided by |q|^2 */
-    depth_quadric(p, d, x, (const double(*)[3])V, D->c4, 0, 1, k[0]);
-    depth_quadric(p, d, x, (const double(*)[3])V, D->c4, 0, 2, k[1]);
-    depth_quadric(p, d, x, (const double(*)[3])V, D->c4, 1, 2, k[2]);
+    CPOSE__GP3P_ALIGN16 double W[3][4];
+    for (int i = 0; i < 3; ++i) W[i][0] = V[i][0], W[i][1] = V[i][1], W[i][2] = V[i][2], W[i][3] = D->c4[i];
+    depth_quadric(p, d, x, (const double(*)[4])W, 0, 1, k[0]);
+    depth_quadric(p, d, x, (const double(*)[4])W, 0, 2, k[1]);
+    depth_quadric(p, d, x, (const double(*)[4])W, 1, 2, k[2]);
     return CPOSE_OK;
 }
 
@@ -504,8 +530,8 @@ static int chol6(double A[36], double b[6])
  *    residual, relative to the depth, hides the rotation error; rig of size 50, points at depth 5000
  *    / 50 000, spread 500: median rotation error 3.0e-14 -> 1.7e-15 / 2.8e-12 -> 1.7e-14). Neither
  *    triggers on the paper's protocol except for ~1 % of the poses (zero cost measured for the far
- *    rule); polishing every pose there would cost +42 % instructions for a median of 9.2e-16 instead
- *    of 1.13e-15. */
+ *    rule); polishing every pose there would double the instructions (bench_gp3p --callgrind:
+ *    21.4k vs 10.6k per solve) for a median of 9.2e-16 instead of 1.02e-15. */
 static double refine_pose(const cpose__gp3p_frame *f, double R[9], double t[3], double res)
 {
     for (int it = 0; it < 4 && res > 0.0 && (it == 0 || res > GP3P_REFINE_ABOVE); ++it) {
@@ -623,9 +649,11 @@ static int recentre_far(const cpose__gp3p_frame *f, const cpose__gp3p_depths *D,
         double c4[3], k[3][10], s2[GP3P_MAX_SOL][3];
         for (int i = 0; i < 3; ++i)
             c4[i] = D->c4[i] + D->V[i][0] * z0[0] + D->V[i][1] * z0[1] + D->V[i][2] * z0[2];
-        depth_quadric(f->p, f->d, D->x, (const double(*)[3])D->V, c4, 0, 1, k[0]);
-        depth_quadric(f->p, f->d, D->x, (const double(*)[3])D->V, c4, 0, 2, k[1]);
-        depth_quadric(f->p, f->d, D->x, (const double(*)[3])D->V, c4, 1, 2, k[2]);
+        CPOSE__GP3P_ALIGN16 double W[3][4];
+        for (int i = 0; i < 3; ++i) W[i][0] = D->V[i][0], W[i][1] = D->V[i][1], W[i][2] = D->V[i][2], W[i][3] = c4[i];
+        depth_quadric(f->p, f->d, D->x, (const double(*)[4])W, 0, 1, k[0]);
+        depth_quadric(f->p, f->d, D->x, (const double(*)[4])W, 0, 2, k[1]);
+        depth_quadric(f->p, f->d, D->x, (const double(*)[4])W, 1, 2, k[2]);
         const int n2 = cpose__quadrics_octic((const double(*)[10])k, s2, GP3P_MAX_SOL);
         for (int r = 0; r < n2; ++r) {
             double z[3] = { s2[r][0] + z0[0], s2[r][1] + z0[1], s2[r][2] + z0[2] };
@@ -671,6 +699,151 @@ static inline int gp3p_keep_pose(const cpose_pose *c, const double pw[9], const 
     return 1;
 }
 
+/* Per-call constants of the default route's pose step (gp3p_fast / fast_pose). */
+typedef struct {
+    double V[6];                  /* V00 V01 V02 V11 V12 V22 of cpose__gp3p_depths (upper triangle) */
+    double c4[3];
+    const double *x, *d;          /* tau = V z + c4, C_i = x_i + tau_i d_i */
+    double e1[3], e2[3], n[3];    /* in-plane frame and plane normal */
+    double be, ga, kap, rl1, rhgt; /* q1 = al e1 + be n, q2 = kap e1 + hgt e2 + ga n; 1 / al, 1 / hgt */
+    double mmax, prm, gec, ecn4;  /* incidence bound: max|m|, max|p - n|, max|ga_i| + |ec|, 4 |ec| */
+    double Ec[3];                 /* e1.c, e2.c, n.c (R c for the caller's frame) */
+    double o[3], s;
+} fast_pose_ctx;
+
+/* The pose of one root (see gp3p_fast): R in R, and either (return 1, only with use_bound) the
+ * incidences proved by the bound below, t_out the translation in the caller's frames; or (return 2)
+ * they are to be checked exactly: t' (normalised frames) in tn, H n / lambda in tRn; or 0: no pose. */
+/* 3-vectors as (x, y) in one two-lane value and z (fast_pose); the same operations, in the same
+ * order, as the scalar 3-vector code */
+typedef struct {
+    cpose__v2 xy;
+    double z;
+} fp_v3;
+CPOSE__GP3P_INLINE fp_v3 fp_ld(const double *p)
+{
+    fp_v3 v;
+    v.xy = cpose__v2_ld(p), v.z = p[2];
+    return v;
+}
+CPOSE__GP3P_INLINE void fp_st(double *p, fp_v3 v) { cpose__v2_st(p, v.xy), p[2] = v.z; }
+CPOSE__GP3P_INLINE fp_v3 fp_add(fp_v3 a, fp_v3 b)
+{
+    a.xy = cpose__v2_add(a.xy, b.xy), a.z += b.z;
+    return a;
+}
+CPOSE__GP3P_INLINE fp_v3 fp_sub(fp_v3 a, fp_v3 b)
+{
+    a.xy = cpose__v2_sub(a.xy, b.xy), a.z -= b.z;
+    return a;
+}
+CPOSE__GP3P_INLINE fp_v3 fp_scale(fp_v3 a, double s)
+{
+    a.xy = cpose__v2_mul(a.xy, cpose__v2_set(s, s)), a.z *= s;
+    return a;
+}
+CPOSE__GP3P_INLINE fp_v3 fp_madd(fp_v3 acc, fp_v3 a, double s) /* acc + a s */
+{
+    acc.xy = cpose__v2_madd(acc.xy, a.xy, cpose__v2_set(s, s)), acc.z += a.z * s;
+    return acc;
+}
+CPOSE__GP3P_INLINE fp_v3 fp_msub(fp_v3 acc, fp_v3 a, double s) /* acc - a s */
+{
+    acc.xy = cpose__v2_sub(acc.xy, cpose__v2_mul(a.xy, cpose__v2_set(s, s))), acc.z -= a.z * s;
+    return acc;
+}
+CPOSE__GP3P_INLINE double fp_dot(fp_v3 a, fp_v3 b)
+{
+    const cpose__v2 m = cpose__v2_mul(a.xy, b.xy);
+    return cpose__v2_lo(m) + cpose__v2_hi(m) + a.z * b.z;
+}
+
+/* The pose of one root (see gp3p_fast): R in R, and either (return 1, only with use_bound) the
+ * incidences proved by the bound below, t_out the translation in the caller's frames; or (return 2)
+ * they are to be checked exactly: t' (normalised frames) in tn, H n / lambda in tRn; or 0: no pose. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int fast_pose(const fast_pose_ctx *restrict X, const double *restrict z, double *restrict R,
+                     double *restrict t_out, double *restrict tn, double *restrict tRn, int use_bound)
+{
+    const double *V = X->V, *x = X->x, *d = X->d;
+    const double tau[3] = { V[0] * z[0] + V[1] * z[1] + V[2] * z[2] + X->c4[0], V[3] * z[1] + V[4] * z[2] + X->c4[1],
+                            V[5] * z[2] + X->c4[2] };
+    /* the camera points C_i = x_i + tau_i d_i */
+    const fp_v3 C0 = fp_madd(fp_ld(x), fp_ld(d), tau[0]), C1 = fp_madd(fp_ld(x + 3), fp_ld(d + 3), tau[1]),
+                C2 = fp_madd(fp_ld(x + 6), fp_ld(d + 6), tau[2]);
+    const fp_v3 cb = fp_scale(fp_add(fp_add(C0, C1), C2), 1.0 / 3.0);              /* H n */
+    const fp_v3 a = fp_scale(fp_msub(fp_sub(C1, C0), cb, X->be), X->rl1);          /* H e1 = lambda R e1 */
+    const fp_v3 b = fp_scale(fp_msub(fp_msub(fp_sub(C2, C0), a, X->kap), cb, X->ga), X->rhgt); /* H e2 */
+    /* polar factor of M = [a b]: Q = M (M^T M)^(-1/2), sqrt(S) = (S + sqrt(det S) I) / tau2 */
+    double av[3], bv[3], cr[3];
+    fp_st(av, a), fp_st(bv, b);
+    cpose__vec3_cross(av, bv, cr);
+    const double aa = fp_dot(a, a), bb = fp_dot(b, b), ab = fp_dot(a, b);
+    const double sd = sqrt(cpose__vec3_dot(cr, cr));
+    if (!(sd > 1e-14 * (aa + bb))) return 0; /* H does not map the plane onto a plane */
+    const double tau2 = sqrt(aa + bb + 2.0 * sd), rt = 1.0 / tau2;
+    const double pp = (aa + sd) * rt, qq = ab * rt, rr = (bb + sd) * rt;
+    const double rlam = 2.0 * rt; /* 1 / lambda, lambda = tr(sqrt S) / 2 */
+    const double cbn2 = fp_dot(cb, cb);
+    if (!(cbn2 * rlam * rlam <= 1e16)) return 0; /* |H n| / lambda > 1e8 */
+    /* |[r1 r2] - M / lambda|_F^2 for the exact polar factor [r1 r2] = M S^(-1/2) (S = M^T M with
+     * singular values s1, s2 of M, lambda = (s1 + s2) / 2): 2 (s1 - s2)^2 / (s1 + s2)^2, with
+     * (s1^2 - s2^2)^2 = (aa - bb)^2 + 4 ab^2 and s1 + s2 = tau2 (no cancellation) */
+    const double rt2 = rt * rt, amb = aa - bb;
+    double dl2 = 2.0 * (amb * amb + 4.0 * ab * ab) * rt2 * rt2;
+    const double rsd = 1.0 / sd;
+    fp_v3 r1 = fp_scale(fp_msub(fp_scale(a, rr), b, qq), rsd), r2 = fp_scale(fp_msub(fp_scale(b, pp), a, qq), rsd);
+    double n1 = fp_dot(r1, r1), n2 = fp_dot(r2, r2), c12 = fp_dot(r1, r2);
+    if (fabs(c12) > 1e-14 || fabs(n1 - 1.0) > 1e-14 || fabs(n2 - 1.0) > 1e-14) {
+        r1 = fp_scale(r1, 1.0 / sqrt(n1));
+        c12 = fp_dot(r1, r2);
+        r2 = fp_msub(r2, r1, c12);
+        r2 = fp_scale(r2, 1.0 / sqrt(fp_dot(r2, r2)));
+        n1 = fp_dot(r1, r1), n2 = fp_dot(r2, r2), c12 = fp_dot(r1, r2);
+        if (!(fabs(c12) <= GP3P_ROT_TOL && fabs(n1 - 1.0) <= GP3P_ROT_TOL && fabs(n2 - 1.0) <= GP3P_ROT_TOL))
+            return 0;
+        /* no longer the exact polar factor: the misfit directly */
+        const fp_v3 u1 = fp_msub(r1, a, rlam), u2 = fp_msub(r2, b, rlam);
+        dl2 = fp_dot(u1, u1) + fp_dot(u2, u2);
+    }
+    double r1v[3], r2v[3], r3v[3];
+    fp_st(r1v, r1), fp_st(r2v, r2);
+    cpose__vec3_cross(r1v, r2v, r3v);
+    /* R = [r1 r2 r3] [e1 e2 n]^T, row i = r1_i e1 + r2_i e2 + r3_i n */
+    const fp_v3 e1 = fp_ld(X->e1), e2 = fp_ld(X->e2), nn = fp_ld(X->n);
+    for (int i = 0; i < 3; ++i) fp_st(R + 3 * i, fp_madd(fp_madd(fp_scale(e1, r1v[i]), e2, r2v[i]), nn, r3v[i]));
+    /* Incidence check, first by a bound from the construction (the exact residual only where the
+     * bound does not settle it). With H~ the map H~ e1 = a, H~ e2 = b, H~ n = cb, H~ p_i = C_i
+     * (+ H~ (mean p - n)), and R p_i + t' = R (p_i - n) + cb / lambda for t' = cb / lambda - r3, so
+     *   R p_i + t' - C_i / lambda = al_i (r1 - a / lambda) + be_i (r2 - b / lambda) - ga_i t' - H~ ec / lambda
+     * for p_i - n = al_i e1 + be_i e2 + ga_i n, ec = mean p - n; and d_i × C_i / lambda + m_i =
+     * m_i (1 - 1 / lambda) (C_i = x_i + tau_i d_i, d_i × x_i = -m_i). Hence every incidence residual
+     * is at most
+     *   |1 - 1/lambda| max|m| + max|p - n| |[r1 - a/lambda, r2 - b/lambda]|_F + (max|ga| + |ec|) |t'| + 4 |ec|
+     * (|H~| / lambda <= 3 + |t'|, |t'| <= |cb| / lambda + 1), plus the rounding of forming R, t'
+     * and C (~1e-14 for points within 8 s, where this is used). At or below 1e-13 that is the "no
+     * pose polish" case of the exact residual (and far inside GP3P_INC_TOL); beyond 8 s (the
+     * far-point rule) or above it, the exact residual decides as before (tests: test_gp3p
+     * test_incidence_bound). */
+    const double tb = sqrt(cbn2) * rlam + 1.0; /* >= |t'| */
+    const double bound = fabs(1.0 - rlam) * X->mmax + X->prm * sqrt(dl2) + X->gec * tb + X->ecn4;
+    const fp_v3 hn = fp_scale(cb, rlam); /* t' + R n: H n / lambda by construction (R n = r3) */
+    fp_st(tRn, hn);
+    /* the far-point rule on a bound of the depths |R p_i + t'| <= |cb| / lambda + max|p - n| (1 + |D|)
+     * + bound: within 8 s here means within 8 s exactly (otherwise the exact test decides) */
+    if (use_bound && bound <= GP3P_REFINE_ABOVE && tb - 1.0 + X->prm * (1.0 + sqrt(dl2)) <= GP3P_FAR - 1e-12) {
+        /* back to the caller's frames: (p_c - o) / s = R ((p - c) / s + n) + t', R c = sum r_k (E_k . c) */
+        const fp_v3 r3 = fp_ld(r3v);
+        const fp_v3 Rc = fp_madd(fp_madd(fp_scale(r1, X->Ec[0]), r2, X->Ec[1]), r3, X->Ec[2]);
+        fp_st(t_out, fp_madd(fp_sub(fp_ld(X->o), Rc), hn, X->s));
+        return 1;
+    }
+    for (int c = 0; c < 3; ++c) tn[c] = tRn[c] - r3v[c];
+    return 2;
+}
+
 /* The default route (octic + direct pose), on the depths of cpose__gp3p_depth_space: per root the three
  * camera points C_i = x_i + tau_i d_i = H p_i (normalised frames), and the pose on the known plane as
  * cpose_homography_decompose_known_plane computes it from H (R e = H e / lambda for the in-plane
@@ -679,8 +852,8 @@ static inline int gp3p_keep_pose(const cpose_pose *c, const double pw[9], const 
  * H e1 = (C2 - C1) / |p2 - p1| and H e2 = (C3 - C1 - kap H e1) / hgt; H n = mean C_i (the points'
  * centroid is n), t' = H n / lambda - R n. R = [r1 r2 r1×r2] [e1 e2 n]^T is a rotation by
  * construction (two orthonormal frames; r1, r2 re-orthonormalised when off by 1e-14). Then, as in
- * gp3p_solve: the incidence check (and the pose polish where needed), the caller's frames,
- * FRONT_ONLY, duplicates. */
+ * gp3p_solve: the incidence check (by a bound from the construction, fast_pose; exactly, with the
+ * pose polish, where it does not settle it), the caller's frames, FRONT_ONLY, duplicates. */
 static int gp3p_fast(const double pw[9], const double dirs[9], const double moms[9], const double *origins,
                      int front_only, int polish, cpose_pose poses[8])
 {
@@ -702,85 +875,71 @@ static int gp3p_fast(const double pw[9], const double dirs[9], const double moms
      * leave [e1 e2 n] off orthonormal, and R with it), e2 = n × e1. Then q1 = al e1 + be n and
      * q2 = p3 - p1 = kap e1 + hgt e2 + ga n, so H e1 = (H q1 - be H n) / al, H e2 = (H q2 - kap H e1
      * - ga H n) / hgt, with H q1 = C2 - C1, H q2 = C3 - C1 (be, ga are rounding-level). */
-    const double *p = f.p, *n = f.n, *x = D.x;
-    double e1[3], e2[3], q1[3], q2[3];
+    fast_pose_ctx X;
+    const double *p = f.p, *n = f.n;
+    double *e1 = X.e1, *e2 = X.e2, q1[3], q2[3];
     for (int c = 0; c < 3; ++c) {
         q1[c] = p[3 + c] - p[c];
         q2[c] = p[6 + c] - p[c];
+        X.n[c] = n[c];
     }
-    const double be = cpose__vec3_dot(n, q1), ga = cpose__vec3_dot(n, q2);
-    for (int c = 0; c < 3; ++c) e1[c] = q1[c] - be * n[c];
+    X.be = cpose__vec3_dot(n, q1), X.ga = cpose__vec3_dot(n, q2);
+    for (int c = 0; c < 3; ++c) e1[c] = q1[c] - X.be * n[c];
     const double al = sqrt(cpose__vec3_dot(e1, e1));
     if (!(al > 0.0)) return CPOSE_ERR_DEGENERATE; /* excluded by the collinearity test */
-    const double rl1 = 1.0 / al;
-    for (int c = 0; c < 3; ++c) e1[c] *= rl1;
+    X.rl1 = 1.0 / al;
+    for (int c = 0; c < 3; ++c) e1[c] *= X.rl1;
     cpose__vec3_cross(n, e1, e2);
-    const double kap = cpose__vec3_dot(e1, q2), hgt = cpose__vec3_dot(e2, q2);
+    X.kap = cpose__vec3_dot(e1, q2);
+    const double hgt = cpose__vec3_dot(e2, q2);
     if (!(hgt > 0.0)) return CPOSE_ERR_DEGENERATE; /* excluded by the collinearity test */
-    const double rhgt = 1.0 / hgt;
+    X.rhgt = 1.0 / hgt;
+    /* Constants of the incidence bound (fast_pose): max |p_i - n| (in-plane extent), the points'
+     * offsets from the plane max |n.(p_i - n)| and their centroid's from n (rounding-level for
+     * regular triangles), and max |m_i| = max |x_i| (the lines' distances from the frame origin). */
+    double pr2 = 0.0, gam = 0.0, mm2 = 0.0, ec[3];
+    for (int c = 0; c < 3; ++c) ec[c] = (p[c] + p[3 + c] + p[6 + c]) * (1.0 / 3.0) - n[c];
+    for (int i = 0; i < 3; ++i) {
+        const double v[3] = { p[3 * i] - n[0], p[3 * i + 1] - n[1], p[3 * i + 2] - n[2] };
+        pr2 = GP3P_MAX(pr2, cpose__vec3_dot(v, v));
+        gam = GP3P_MAX(gam, fabs(cpose__vec3_dot(n, v)));
+        mm2 = GP3P_MAX(mm2, cpose__vec3_dot(f.m + 3 * i, f.m + 3 * i));
+    }
+    const double ecn = sqrt(cpose__vec3_dot(ec, ec));
+    X.prm = sqrt(pr2), X.mmax = sqrt(mm2), X.gec = gam + ecn, X.ecn4 = 4.0 * ecn;
+    /* The bound assumes unit directions (then d.m = 0 after the Plücker projection, and d × x = -m for
+     * x = d × m) and an orthonormal [e1 e2 n] (normalised O(1) vectors here), to rounding. Where the
+     * frames did not get unit directions (fuzz: a direction of 1e-162, whose |d|^2 underflows, came
+     * out with |d| = 0.5), every pose takes the exact residual. */
+    const int use_bound = polish != 2 && f.ddev <= 1e-14;
+    X.V[0] = D.V[0][0], X.V[1] = D.V[0][1], X.V[2] = D.V[0][2], X.V[3] = D.V[1][1], X.V[4] = D.V[1][2];
+    X.V[5] = D.V[2][2];
+    X.x = D.x, X.d = f.d;
+    for (int c = 0; c < 3; ++c) X.c4[c] = D.c4[c], X.o[c] = f.o[c];
+    X.Ec[0] = cpose__vec3_dot(e1, f.c), X.Ec[1] = cpose__vec3_dot(e2, f.c), X.Ec[2] = cpose__vec3_dot(n, f.c);
+    X.s = f.s;
     int count = 0;
     for (int r = 0; r < ns; ++r) {
-        const double *z = sol[r]; /* polished to rounding level by cpose__quadrics_octic */
-        const double tau[3] = { D.V[0][0] * z[0] + D.V[0][1] * z[1] + D.V[0][2] * z[2] + D.c4[0],
-                                D.V[1][1] * z[1] + D.V[1][2] * z[2] + D.c4[1], D.V[2][2] * z[2] + D.c4[2] };
-        double C[3][3], a[3], b[3], cb[3];
-        for (int i = 0; i < 3; ++i)
-            for (int c = 0; c < 3; ++c) C[i][c] = x[3 * i + c] + tau[i] * f.d[3 * i + c];
-        for (int c = 0; c < 3; ++c) {
-            cb[c] = (C[0][c] + C[1][c] + C[2][c]) * (1.0 / 3.0);            /* H n */
-            a[c] = (C[1][c] - C[0][c] - be * cb[c]) * rl1;                  /* H e1 = lambda R e1 */
-            b[c] = (C[2][c] - C[0][c] - kap * a[c] - ga * cb[c]) * rhgt;   /* H e2 = lambda R e2 */
-        }
-        /* polar factor of M = [a b]: Q = M (M^T M)^(-1/2), sqrt(S) = (S + sqrt(det S) I) / tau2 */
-        double cr[3];
-        cpose__vec3_cross(a, b, cr);
-        const double aa = cpose__vec3_dot(a, a), bb = cpose__vec3_dot(b, b), ab = cpose__vec3_dot(a, b);
-        const double sd = sqrt(cpose__vec3_dot(cr, cr));
-        if (!(sd > 1e-14 * (aa + bb))) continue; /* H does not map the plane onto a plane */
-        const double tau2 = sqrt(aa + bb + 2.0 * sd), rt = 1.0 / tau2;
-        const double pp = (aa + sd) * rt, qq = ab * rt, rr = (bb + sd) * rt;
-        const double lambda = 0.5 * tau2, rlam = 1.0 / lambda; /* tr(sqrt S) / 2 */
-        if (!(cpose__vec3_dot(cb, cb) <= 1e16 * lambda * lambda)) continue; /* |H n| / lambda > 1e8 */
-        double r1[3], r2[3], r3[3];
-        const double rsd = 1.0 / sd;
-        for (int c = 0; c < 3; ++c) {
-            r1[c] = (rr * a[c] - qq * b[c]) * rsd;
-            r2[c] = (pp * b[c] - qq * a[c]) * rsd;
-        }
-        double n1 = cpose__vec3_dot(r1, r1), n2 = cpose__vec3_dot(r2, r2), c12 = cpose__vec3_dot(r1, r2);
-        if (fabs(c12) > 1e-14 || fabs(n1 - 1.0) > 1e-14 || fabs(n2 - 1.0) > 1e-14) {
-            const double l1 = 1.0 / sqrt(n1);
-            for (int c = 0; c < 3; ++c) r1[c] *= l1;
-            c12 = cpose__vec3_dot(r1, r2);
-            for (int c = 0; c < 3; ++c) r2[c] -= c12 * r1[c];
-            const double l2 = 1.0 / sqrt(cpose__vec3_dot(r2, r2));
-            for (int c = 0; c < 3; ++c) r2[c] *= l2;
-            n1 = cpose__vec3_dot(r1, r1), n2 = cpose__vec3_dot(r2, r2), c12 = cpose__vec3_dot(r1, r2);
-            if (!(fabs(c12) <= GP3P_ROT_TOL && fabs(n1 - 1.0) <= GP3P_ROT_TOL && fabs(n2 - 1.0) <= GP3P_ROT_TOL))
-                continue;
-        }
-        cpose__vec3_cross(r1, r2, r3);
-        /* R and t' are built in the next output slot, which counts only once count is incremented */
+        /* R and t are built in the next output slot, which counts only once count is incremented */
         cpose_pose *const po = poses + count;
-        double *const R = po->R, t[3];
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) R[3 * i + j] = r1[i] * e1[j] + r2[i] * e2[j] + r3[i] * n[j];
-        for (int c = 0; c < 3; ++c) t[c] = cb[c] * rlam - r3[c];
-        double depth;
-        double res = incidence_residual(&f, R, t, &depth);
-        /* t' + R n: H n / lambda by construction (R n = r3), unless the pose polish moved the pose */
-        double tRn[3] = { cb[0] * rlam, cb[1] * rlam, cb[2] * rlam };
-        if (polish == 2 || (polish == 1 && (!(res <= GP3P_REFINE_ABOVE) || depth > GP3P_FAR))) {
-            res = refine_pose(&f, R, t, res);
-            double Rn[3];
-            cpose__mat3_vec(R, n, Rn);
-            for (int c = 0; c < 3; ++c) tRn[c] = t[c] + Rn[c];
+        double t[3], tRn[3];
+        const int how = fast_pose(&X, sol[r], po->R, po->t, t, tRn, use_bound);
+        if (how == 0) continue;
+        if (how == 2) {
+            double depth;
+            double res = incidence_residual(&f, po->R, t, &depth);
+            if (polish == 2 || (polish == 1 && (!(res <= GP3P_REFINE_ABOVE) || depth > GP3P_FAR))) {
+                res = refine_pose(&f, po->R, t, res);
+                double Rn[3];
+                cpose__mat3_vec(po->R, n, Rn);
+                for (int c = 0; c < 3; ++c) tRn[c] = t[c] + Rn[c];
+            }
+            if (!(res <= GP3P_INC_TOL)) continue;
+            /* back to the caller's frames: (p_c - o) / s = R ((p - c) / s + n) + t' */
+            double Rc[3];
+            cpose__mat3_vec(po->R, f.c, Rc);
+            for (int c = 0; c < 3; ++c) po->t[c] = f.o[c] - Rc[c] + f.s * tRn[c];
         }
-        if (!(res <= GP3P_INC_TOL)) continue;
-        /* back to the caller's frames: (p_c - o) / s = R ((p - c) / s + n) + t' */
-        double Rc[3];
-        cpose__mat3_vec(R, f.c, Rc);
-        for (int c = 0; c < 3; ++c) po->t[c] = f.o[c] - Rc[c] + f.s * tRn[c];
         if (!gp3p_keep_pose(po, pw, origins, dirs, front_only, poses, count, f.s)) continue;
         count++;
     }

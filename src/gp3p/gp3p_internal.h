@@ -12,6 +12,97 @@
 #define CPOSE_GP3P_INTERNAL_H
 
 #include <cpose/types.h>
+#include <math.h>
+#include <string.h>
+
+/* Always-inlined helpers of the hot kernels (a call costs more than their arithmetic). */
+#if defined(__GNUC__)
+#define CPOSE__GP3P_INLINE static inline __attribute__((always_inline))
+#define CPOSE__GP3P_ALIGN16 __attribute__((aligned(16)))
+#else
+#define CPOSE__GP3P_INLINE static inline
+#define CPOSE__GP3P_ALIGN16
+#endif
+
+/* Two-lane double arithmetic for the hot kernels of the default gP3P route (quadrics_octic.c,
+ * gp3p.c). With GNU C (gcc, clang) a vector extension type, i.e. SSE2 on baseline x86-64 (gcc's
+ * auto-vectoriser shuffled these loops into up to 2x the instructions); otherwise a struct of two
+ * doubles. Each lane does the same IEEE operations in the same order as the scalar code would, so
+ * the results are bit-identical either way (madd is a multiply and an add, two roundings). */
+#if defined(__GNUC__) && !defined(CPOSE__GP3P_NO_VEC) /* -DCPOSE__GP3P_NO_VEC: the portable form (tests) */
+#define CPOSE__GP3P_VEC 1
+typedef double cpose__v2 __attribute__((vector_size(16)));
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_ld(const double *p)
+{
+    cpose__v2 v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+CPOSE__GP3P_INLINE void cpose__v2_st(double *p, cpose__v2 v) { memcpy(p, &v, sizeof v); }
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_set(double a, double b)
+{
+    const cpose__v2 v = {a, b};
+    return v;
+}
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_add(cpose__v2 a, cpose__v2 b) { return a + b; }
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_sub(cpose__v2 a, cpose__v2 b) { return a - b; }
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_mul(cpose__v2 a, cpose__v2 b) { return a * b; }
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_div(cpose__v2 a, cpose__v2 b) { return a / b; }
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_abs(cpose__v2 a) /* clears the sign bits */
+{
+    typedef long long cpose__v2i __attribute__((vector_size(16)));
+    const cpose__v2i m = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+    return (cpose__v2)((cpose__v2i)a & m);
+}
+CPOSE__GP3P_INLINE double cpose__v2_lo(cpose__v2 a) { return a[0]; }
+CPOSE__GP3P_INLINE double cpose__v2_hi(cpose__v2 a) { return a[1]; }
+#else
+typedef struct {
+    double l, h;
+} cpose__v2;
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_ld(const double *p)
+{
+    const cpose__v2 v = {p[0], p[1]};
+    return v;
+}
+CPOSE__GP3P_INLINE void cpose__v2_st(double *p, cpose__v2 v) { p[0] = v.l, p[1] = v.h; }
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_set(double a, double b)
+{
+    const cpose__v2 v = {a, b};
+    return v;
+}
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_add(cpose__v2 a, cpose__v2 b)
+{
+    const cpose__v2 v = {a.l + b.l, a.h + b.h};
+    return v;
+}
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_sub(cpose__v2 a, cpose__v2 b)
+{
+    const cpose__v2 v = {a.l - b.l, a.h - b.h};
+    return v;
+}
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_mul(cpose__v2 a, cpose__v2 b)
+{
+    const cpose__v2 v = {a.l * b.l, a.h * b.h};
+    return v;
+}
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_div(cpose__v2 a, cpose__v2 b)
+{
+    const cpose__v2 v = {a.l / b.l, a.h / b.h};
+    return v;
+}
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_abs(cpose__v2 a)
+{
+    const cpose__v2 v = {fabs(a.l), fabs(a.h)};
+    return v;
+}
+CPOSE__GP3P_INLINE double cpose__v2_lo(cpose__v2 a) { return a.l; }
+CPOSE__GP3P_INLINE double cpose__v2_hi(cpose__v2 a) { return a.h; }
+#endif
+CPOSE__GP3P_INLINE cpose__v2 cpose__v2_madd(cpose__v2 acc, cpose__v2 a, cpose__v2 b)
+{
+    return cpose__v2_add(acc, cpose__v2_mul(a, b));
+}
 
 /* Paper step 3: polynomial eigenvalue problem C2 a^2 + C1 a + C0, inverted and reduced to 14x14. */
 int cpose__quadrics_pep14(const double k[3][10], double sol[][3], int max_sol);
@@ -72,6 +163,7 @@ typedef struct {
     double c[3];     /* world centroid */
     double o[3];     /* origin of the normalised camera frame, in camera coordinates */
     double s;        /* scale (RMS distance of the points from their centroid) */
+    double ddev;     /* max_i | |d_i|^2 - 1 | (rounding level unless |d|^2 under- or overflowed) */
 } cpose__gp3p_frame;
 /* Validation and normalised frames: p_c' = (p_c - o) / s = R' p' + t'. */
 int cpose__gp3p_frame_setup(const double pw[9], const double dirs[9], const double moms[9], cpose__gp3p_frame *f);

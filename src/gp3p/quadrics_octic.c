@@ -12,23 +12,25 @@
  *  3. Real roots of det M: Sturm sequences (with gcd termination: a double root counts once)
  *     isolate them by bisection on |h| <= 2 (a split point that is itself a root to rounding is
  *     moved, its count being ambiguous), and Halley's iteration safeguarded by the bracket converges
- *     (cubic: 3-5 evaluations of p, p', p''/2 in one Horner pass). Only when the Sturm counts at
+ *     (cubic: 3-5 evaluations of p, p', p''/2; 3.5 per root on the gP3P protocol). Only when the Sturm counts at
  *     +-2 (from the bisection) and +-infinity show roots beyond, or p(+-2) is zero to rounding, is
  *     the reversed polynomial u^8 p(1/u), u = 1/h, searched on |u| <= 0.56, so roots near infinity
  *     (and a dropped degree, p8 = 0 <=> u = 0) are found on a bounded interval with full relative
  *     accuracy. Leading coefficients whose contribution on the search interval is below 1e-9 are
  *     dropped from that search's chain (a division by them would spoil it; those roots belong to the
  *     other search). The generic chain (degrees 8, 7, ..., 0) is built and evaluated with constant
- *     degrees (unrolled). (A derivative cascade, the roots of p' bracketing those of p, was tried as
+ *     degrees (unrolled), two members per two-lane operation (gp3p_internal.h), sign changes from the
+ *     sign bits of neighbour XORs. (A derivative cascade, the roots of p' bracketing those of p, was tried as
  *     well: more robust for clusters but 3x the instructions; clusters are handled by step 5
  *     instead. The three-term recurrence for evaluating the Sturm chain is cheaper but lost roots on
  *     1e-3 of random systems, so every member is evaluated by Horner.)
  *  4. (x, y) from the kernel of M(h) (the best-conditioned cross product of two of its rows); where
  *     M(h) has rank 1 (two solutions sharing h: an exact or numerically merged double root), both
  *     from the pencil orthogonal to its row, intersected with the conics at that h. Then Newton
- *     polish of (a, b, c) on the three original quadrics down to rounding level (relative residual
- *     4 eps; the callers need no polish of their own), accept at relative residual 1e-9, merge
- *     repeats.
+ *     polish of (a, b, c) on the three original quadrics down to rounding level (one step, taken
+ *     blindly when it is below 1e-11 relative, 94 % of the roots; else safeguarded down to relative
+ *     residual 4 eps; the callers need no polish of their own), accept at relative residual 1e-9,
+ *     merge repeats.
  *  5. Clusters. Two solutions with nearly equal h make the octic's roots ill-conditioned (errors
  *     ~ eps / product of the gaps): a root may then be lost or land between two solutions. This is
  *     detected (bisection needing intervals below 1e-3 of the search to separate two roots, a Sturm
@@ -42,13 +44,13 @@
  * returned.
  * Limits: solutions with |h|, |x| or |y| >= 1e8 are treated as at infinity (callers pass
  * well-scaled systems, gp3p.c's solutions are O(1)).
- * Deterministic: no random pre-rotation; every branch depends only on the input.
+ * Deterministic: no random pre-rotation; every branch depends only on the input. Cost on the gP3P
+ * protocol (tools/bench/callgrind_minimal.sh, octic_only): 6.7k instructions per call (7.7k before
+ * the session-3 cuts: vector kernels, blind Newton step, lazy kernel row; results/gp3p.md).
  */
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
-#include <stdint.h>
-#include <string.h>
 
 #include "gp3p_internal.h"
 
@@ -65,11 +67,7 @@ static int cross_idx(int u, int v)
 }
 
 /* always inlined: a call costs more than the arithmetic of these small loops */
-#if defined(__GNUC__)
-#define OCT_INLINE static inline __attribute__((always_inline))
-#else
-#define OCT_INLINE static inline
-#endif
+#define OCT_INLINE CPOSE__GP3P_INLINE
 
 OCT_INLINE double horner(const double *c, int n, double x)
 {
@@ -114,88 +112,19 @@ static double normalise_poly(double *c, int *n)
     return normalise_poly_n(c, n, *n);
 }
 
-/* The root of c (degree n) in the bracket [lo, hi] with c(lo) c(hi) < 0: Halley from the regula falsi
- * point, safeguarded by bisection. Stops when |c(x)| is below the rounding bound of its evaluation,
- * or after a Halley step below 1e-5 relative (cubic convergence: the new iterate is at rounding
- * level without a further evaluation). */
-static double bracketed_root(const double *c, int n, double lo, double hi, double flo, double fhi)
-{
-    /* start: the regula falsi point pulled a quarter of the way to the midpoint (the secant through
-     * the ends of an isolating interval of the octic overshoots often: Halley from it left the
-     * bracket on 29 % of the roots) */
-    double x = lo - flo * (hi - lo) / (fhi - flo);
-    if (!(x > lo && x < hi))
-        x = 0.5 * (lo + hi);
-    x = 0.75 * x + 0.125 * (lo + hi);
-    /* rounding bound of the evaluation, 4 eps sum |c_i| |x0|^i at the start point, computed only
-     * once |f| could be below it: the octic (n = 8) is scaled to max |c_i| = 1 and |x0| <= 2, so
-     * the bound is at most 4 eps (2^9 - 1) */
-    const double ax = fabs(x);
-    const double bcap = n == 8 && ax <= 2.0 ? 4.0 * DBL_EPSILON * 511.0 : HUGE_VAL;
-    double bnd = -1.0;
-    for (int it = 0; it < 50; ++it) {
-        /* value, derivative and half the second derivative in one Horner pass (unrolled for the
-         * generic degree 8) */
-        double f = c[n], df = 0.0, hf = 0.0;
-        if (n == 8) {
-            df = f, f = f * x + c[7];
-            hf = df, df = df * x + f, f = f * x + c[6];
-            hf = hf * x + df, df = df * x + f, f = f * x + c[5];
-            hf = hf * x + df, df = df * x + f, f = f * x + c[4];
-            hf = hf * x + df, df = df * x + f, f = f * x + c[3];
-            hf = hf * x + df, df = df * x + f, f = f * x + c[2];
-            hf = hf * x + df, df = df * x + f, f = f * x + c[1];
-            hf = hf * x + df, df = df * x + f, f = f * x + c[0];
-        } else {
-            for (int i = n - 1; i >= 0; --i) {
-                hf = hf * x + df;
-                df = df * x + f;
-                f = f * x + c[i];
-            }
-        }
-        if (fabs(f) <= bcap) {
-            if (bnd < 0.0) {
-                bnd = fabs(c[n]);
-                if (n == 8) /* unrolled for the generic degree */
-                    bnd = ((((((((bnd * ax + fabs(c[7])) * ax + fabs(c[6])) * ax + fabs(c[5])) * ax + fabs(c[4])) *
-                                  ax + fabs(c[3])) * ax + fabs(c[2])) * ax + fabs(c[1])) * ax + fabs(c[0]));
-                else
-                    for (int i = n - 1; i >= 0; --i)
-                        bnd = bnd * ax + fabs(c[i]);
-                bnd *= 4.0 * DBL_EPSILON;
-            }
-            if (fabs(f) <= bnd)
-                return x;
-        }
-        if ((f < 0.0) == (flo < 0.0))
-            lo = x;
-        else
-            hi = x;
-        /* Halley's step (cubic convergence): dx = f / (f' - f f'' / (2 f')) */
-        const double den = df - f * hf / df;
-        double xn = x - f / den;
-        const int inside = xn > lo && xn < hi;
-        if (!inside)
-            xn = 0.5 * (lo + hi); /* the step left the bracket (or f' = 0): bisect */
-        const double step = fabs(xn - x);
-        x = xn;
-        /* a Halley step below 1e-5 relative leaves an error ~ its cube (~1e-15 for a simple root
-         * apart from the others; the Newton polish of step 4 takes the solution to rounding, and a
-         * cluster, where the cube is too optimistic, is caught there): done */
-        if ((inside && step <= 1e-5 * fabs(x)) || step < 1e-300)
-            break;
-    }
-    return x;
-}
-
 /* Sturm sequence s_0 = p, s_1 = p', s_{k+1} = -rem(s_{k-1}, s_k), each scaled by a positive factor
  * to max |coef| = 1. A remainder that is zero to rounding ends the sequence: the last member is then
- * gcd(p, p') and the counts are of distinct roots (a double root counts once). */
+ * gcd(p, p') and the counts are of distinct roots (a double root counts once). Stored coefficient-
+ * major, cT[i][k] = coefficient i of member k, so that members 2P and 2P + 1 sit side by side: the
+ * generic chain (degrees 8, 7, ..., 0) is evaluated two members per vector operation. */
 typedef struct {
-    double c[OCT_DEG + 1][OCT_DEG + 1];
+    double c[OCT_DEG + 1][OCT_DEG + 1];  /* member k: c[k][0..deg[k]] */
+    CPOSE__GP3P_ALIGN16 double cT[OCT_DEG + 1][OCT_DEG + 2]; /* the same, cT[i][k] = c[k][i] */
+    double d2[OCT_DEG];  /* s_1' / 2 (Halley's p'' / 2 = m1 s_1' / 2) */
+    double m1;           /* p' = m1 s_1 */
     int deg[OCT_DEG + 1];
     int len;
-    int regular8; /* degree 8 and deg[k] = 8 - k for all nine members (the generic case) */
+    int regular8;  /* degree 8 and deg[k] = 8 - k for all nine members (the generic case) */
     double minrel; /* smallest remainder norm relative to its quotient's size (1: none) */
 } sturm_seq;
 
@@ -236,7 +165,7 @@ OCT_INLINE int sturm_step(sturm_seq *s, int k, int da, int db)
     double *out = s->c[k];
     const double rm = -1.0 / m;
     for (int i = 0; i <= dr; ++i)
-        out[i] = r[i] * rm;
+        s->cT[i][k] = out[i] = r[i] * rm;
     while (dr > 0 && fabs(out[dr]) <= 64.0 * DBL_EPSILON)
         --dr; /* leading terms at cancellation level */
     s->deg[k] = dr;
@@ -246,14 +175,23 @@ OCT_INLINE int sturm_step(sturm_seq *s, int k, int da, int db)
 
 static void sturm_build(const double *p, int n, sturm_seq *s)
 {
+    /* (i + 1) / 2: s_1' / 2 = sum_i (i + 1) / 2 s_1[i + 1] h^i */
+    static const double half_k[OCT_DEG] = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0};
     for (int i = 0; i <= n; ++i)
-        s->c[0][i] = p[i];
+        s->cT[i][0] = s->c[0][i] = p[i];
     s->deg[0] = n;
     for (int i = 1; i <= n; ++i)
         s->c[1][i - 1] = i * p[i];
     s->deg[1] = n - 1;
-    normalise_poly(s->c[1], &s->deg[1]);
-    s->len = 2;
+    s->m1 = normalise_poly(s->c[1], &s->deg[1]);
+    for (int i = 0; i < n; ++i)
+        s->cT[i][1] = s->c[1][i];
+    for (int i = 0; i + 1 < n; ++i)
+        s->d2[i] = half_k[i] * s->c[1][i + 1];
+    /* the pads of the paired evaluation: member 2P + 1 has degree <= 7 - 2P */
+    s->cT[8][1] = s->cT[6][3] = s->cT[4][5] = s->cT[2][7] = 0.0;
+    s->len = n > 0 ? 2 : 1; /* a constant p (degree trimmed to 0) has no member s_1 (fuzz: the leading-term
+                             * count read s_1[-1]) */
     s->minrel = 1.0;
     /* the generic chain (degrees 8, 7, ..., 0) with constant degrees; any degree drop or early gcd
      * continues in the general loop below */
@@ -283,26 +221,46 @@ OCT_INLINE int sturm_count(const sturm_seq *s, double x, double *px)
     /* Horner on each member: the three-term recurrence s_k = (q s_{k-1} - s_{k-2}) / m is cheaper
      * but loses the sign where q s_{k-1} and s_{k-2} nearly cancel (it lost roots on 1e-3 of
      * random systems) */
-    if (s->regular8) { /* fully unrolled: constant degrees 8, 7, ..., 0 */
-        const double (*c)[OCT_DEG + 1] = (const double (*)[OCT_DEG + 1])s->c;
-        double v[9];
-        for (int k = 0; k < 9; ++k) {
-            double t = c[k][8 - k];
-            for (int i = 7 - k; i >= 0; --i)
-                t = t * x + c[k][i];
-            v[k] = t;
-        }
-        *px = v[0];
+    if (s->regular8) {
+        /* members (2P, 2P + 1) in the lanes of one Horner pass of degree 8 - 2P (the leading
+         * coefficient of the odd member is a zero pad: the same operations as its own Horner) */
+        const cpose__v2 X = cpose__v2_set(x, x);
+        cpose__v2 v01 = cpose__v2_ld(&s->cT[8][0]), v23 = cpose__v2_ld(&s->cT[6][2]), v45 = cpose__v2_ld(&s->cT[4][4]),
+               v67 = cpose__v2_ld(&s->cT[2][6]);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[7][0]), v01, X);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[6][0]), v01, X);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[5][0]), v01, X), v23 = cpose__v2_madd(cpose__v2_ld(&s->cT[5][2]), v23, X);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[4][0]), v01, X), v23 = cpose__v2_madd(cpose__v2_ld(&s->cT[4][2]), v23, X);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[3][0]), v01, X), v23 = cpose__v2_madd(cpose__v2_ld(&s->cT[3][2]), v23, X);
+        v45 = cpose__v2_madd(cpose__v2_ld(&s->cT[3][4]), v45, X);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[2][0]), v01, X), v23 = cpose__v2_madd(cpose__v2_ld(&s->cT[2][2]), v23, X);
+        v45 = cpose__v2_madd(cpose__v2_ld(&s->cT[2][4]), v45, X);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[1][0]), v01, X), v23 = cpose__v2_madd(cpose__v2_ld(&s->cT[1][2]), v23, X);
+        v45 = cpose__v2_madd(cpose__v2_ld(&s->cT[1][4]), v45, X), v67 = cpose__v2_madd(cpose__v2_ld(&s->cT[1][6]), v67, X);
+        v01 = cpose__v2_madd(cpose__v2_ld(&s->cT[0][0]), v01, X), v23 = cpose__v2_madd(cpose__v2_ld(&s->cT[0][2]), v23, X);
+        v45 = cpose__v2_madd(cpose__v2_ld(&s->cT[0][4]), v45, X), v67 = cpose__v2_madd(cpose__v2_ld(&s->cT[0][6]), v67, X);
+        *px = cpose__v2_lo(v01);
+        /* the eight neighbour pairs (v_k, v_k+1) as lanes of (v01, v23, v45, v67) against
+         * (v12, v34, v56, v78): sign bits of the XORs */
+        const double v8 = s->cT[0][8];
+        const cpose__v2 w0 = cpose__v2_set(cpose__v2_hi(v01), cpose__v2_lo(v23)),
+                        w1 = cpose__v2_set(cpose__v2_hi(v23), cpose__v2_lo(v45)),
+                        w2 = cpose__v2_set(cpose__v2_hi(v45), cpose__v2_lo(v67)),
+                        w3 = cpose__v2_set(cpose__v2_hi(v67), v8);
+#if defined(CPOSE__GP3P_VEC)
+        typedef unsigned long long v2u __attribute__((vector_size(16)));
+        const v2u c = (((v2u)v01 ^ (v2u)w0) >> 63) + (((v2u)v23 ^ (v2u)w1) >> 63) +
+                      (((v2u)v45 ^ (v2u)w2) >> 63) + (((v2u)v67 ^ (v2u)w3) >> 63);
+        return (int)(c[0] + c[1]);
+#else
+        const cpose__v2 a[4] = {v01, v23, v45, v67}, b[4] = {w0, w1, w2, w3};
         int changes = 0;
-        uint64_t prev;
-        memcpy(&prev, &v[0], sizeof prev);
-        for (int k = 1; k < 9; ++k) {
-            uint64_t cur;
-            memcpy(&cur, &v[k], sizeof cur);
-            changes += (int)((prev ^ cur) >> 63);
-            prev = cur;
-        }
+        for (int k = 0; k < 4; ++k)
+            changes += (signbit(cpose__v2_lo(a[k])) != 0) != (signbit(cpose__v2_lo(b[k])) != 0);
+        for (int k = 0; k < 4; ++k)
+            changes += (signbit(cpose__v2_hi(a[k])) != 0) != (signbit(cpose__v2_hi(b[k])) != 0);
         return changes;
+#endif
     }
     const double p0 = horner(s->c[0], s->deg[0], x);
     *px = p0;
@@ -340,6 +298,100 @@ static int sturm_count_inf(const sturm_seq *s, int dir)
     return changes;
 }
 
+/* The root of c (degree n) in the bracket [lo, hi] with c(lo) c(hi) < 0: Halley from the regula falsi
+ * point, safeguarded by bisection. Stops when |c(x)| is below the rounding bound of its evaluation,
+ * or after a Halley step below 1e-5 relative (cubic convergence: the new iterate is at rounding
+ * level without a further evaluation). With s (c = s_0 of degree 8): p and s_1 = p' / m1 in the two
+ * lanes of one Horner pass, and s_1' / 2 (the same values of p, rounding-level different p', p''). */
+static double bracketed_root(const double *c, int n, const sturm_seq *s, double lo, double hi, double flo,
+                             double fhi)
+{
+    /* start: the regula falsi point pulled a quarter of the way to the midpoint (the secant through
+     * the ends of an isolating interval of the octic overshoots often: Halley from it left the
+     * bracket on 29 % of the roots; the root of the cubic Hermite interpolant from p' at the ends,
+     * which come with the Sturm counts, saved 0.2 evaluations per root and cost as much) */
+    double x = lo - flo * (hi - lo) / (fhi - flo);
+    if (!(x > lo && x < hi))
+        x = 0.5 * (lo + hi);
+    x = 0.75 * x + 0.125 * (lo + hi);
+    /* rounding bound of the evaluation, 4 eps sum |c_i| |x0|^i at the start point, computed only
+     * once |f| could be below it: the octic (n = 8) is scaled to max |c_i| = 1 and |x0| <= 2, so
+     * the bound is at most 4 eps (2^9 - 1) */
+    const double ax = fabs(x);
+    const double bcap = n == 8 && ax <= 2.0 ? 4.0 * DBL_EPSILON * 511.0 : HUGE_VAL;
+    double bnd = -1.0;
+    const int neg_lo = flo < 0.0;
+    for (int it = 0; it < 50; ++it) {
+        /* value, derivative and half the second derivative in one Horner pass (unrolled for the
+         * generic degree 8) */
+        double f = c[n], df = 0.0, hf = 0.0;
+        if (s) {
+            const cpose__v2 X = cpose__v2_set(x, x);
+            cpose__v2 v = cpose__v2_ld(&s->cT[8][0]);
+            for (int i = 7; i >= 0; --i)
+                v = cpose__v2_madd(cpose__v2_ld(&s->cT[i][0]), v, X);
+            double pv[2];
+            cpose__v2_st(pv, v);
+            const double *d2 = s->d2;
+            double h2 = d2[6];
+            h2 = h2 * x + d2[5], h2 = h2 * x + d2[4], h2 = h2 * x + d2[3], h2 = h2 * x + d2[2];
+            h2 = h2 * x + d2[1], h2 = h2 * x + d2[0];
+            f = pv[0], df = s->m1 * pv[1], hf = s->m1 * h2;
+        } else if (n == 8) {
+            df = f, f = f * x + c[7];
+            hf = df, df = df * x + f, f = f * x + c[6];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[5];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[4];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[3];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[2];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[1];
+            hf = hf * x + df, df = df * x + f, f = f * x + c[0];
+        } else {
+            for (int i = n - 1; i >= 0; --i) {
+                hf = hf * x + df;
+                df = df * x + f;
+                f = f * x + c[i];
+            }
+        }
+        if (fabs(f) <= bcap) {
+            if (bnd < 0.0) {
+                bnd = fabs(c[n]);
+                if (n == 8) /* unrolled for the generic degree */
+                    bnd = ((((((((bnd * ax + fabs(c[7])) * ax + fabs(c[6])) * ax + fabs(c[5])) * ax + fabs(c[4])) *
+                                  ax + fabs(c[3])) * ax + fabs(c[2])) * ax + fabs(c[1])) * ax + fabs(c[0]));
+                else
+                    for (int i = n - 1; i >= 0; --i)
+                        bnd = bnd * ax + fabs(c[i]);
+                bnd *= 4.0 * DBL_EPSILON;
+            }
+            if (fabs(f) <= bnd)
+                return x;
+        }
+        if ((f < 0.0) == neg_lo)
+            lo = x;
+        else
+            hi = x;
+        /* Halley's step (cubic convergence): dx = f / (f' - f f'' / (2 f')) */
+        const double xn = x - f / (df - f * hf / df);
+        if (xn > lo && xn < hi) {
+            const double step = fabs(xn - x);
+            x = xn;
+            /* a Halley step below 1e-5 relative leaves an error ~ its cube (~1e-15 for a simple
+             * root apart from the others; the Newton polish of step 4 takes the solution to
+             * rounding, and a cluster, where the cube is too optimistic, is caught there): done */
+            if (step <= 1e-5 * fabs(x))
+                break;
+        } else {
+            const double xm = 0.5 * (lo + hi); /* the step left the bracket (or f' = 0): bisect */
+            const double step = fabs(xm - x);
+            x = xm;
+            if (step < 1e-300)
+                break;
+        }
+    }
+    return x;
+}
+
 /* Roots beyond the search interval by the counts at its ends (c_lo, c_hi) and at +-infinity: one
  * pass over the leading terms for both infinities in the generic chain. */
 static int sturm_count_inf_both(const sturm_seq *s, int c_lo, int c_hi)
@@ -359,28 +411,36 @@ static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, i
 {
     const double *p = s->c[0];
     const int n = s->deg[0];
+    /* the interval at hand (a, b] with p and the count at both ends; right halves wait on a stack */
     double stl[2 * OCT_DEG + 2], sth[2 * OCT_DEG + 2], spl[2 * OCT_DEG + 2], sph[2 * OCT_DEG + 2];
-    int svl[2 * OCT_DEG + 2], svh[2 * OCT_DEG + 2], top = 1, nr = 0, evals = 0;
+    int svl[2 * OCT_DEG + 2], svh[2 * OCT_DEG + 2], top = 0, nr = 0, evals = 0;
+    double a = lo, b = hi, fa, fb;
     /* the value of p at each end rides along with its count (member 0 of the chain) */
-    stl[0] = lo, sth[0] = hi, svl[0] = sturm_count(s, lo, &spl[0]), svh[0] = sturm_count(s, hi, &sph[0]);
-    *cnt_lo = svl[0], *cnt_hi = svh[0], *p_lo = spl[0], *p_hi = sph[0];
+    int va = sturm_count(s, lo, &fa), vb = sturm_count(s, hi, &fb);
+    *cnt_lo = va, *cnt_hi = vb, *p_lo = fa, *p_hi = fb;
     if (n <= 0)
         return 0;
     const double tiny_w = 1e-3 * (hi - lo);
-    while (top > 0 && nr < n) {
-        --top;
-        const double a = stl[top], b = sth[top], fa = spl[top], fb = sph[top];
-        const int va = svl[top], vb = svh[top], cnt = va - vb;
+    int have = 1;
+    while (nr < n) {
+        if (!have) {
+            if (top == 0)
+                break;
+            --top;
+            a = stl[top], b = sth[top], fa = spl[top], fb = sph[top], va = svl[top], vb = svh[top];
+        }
+        have = 0;
+        const int cnt = va - vb;
         if (cnt <= 0)
             continue;
         if (cnt == 1 || b - a <= 4.0 * DBL_EPSILON * MAXD(fabs(a), fabs(b)) || evals >= 200 ||
-            top + 2 > 2 * OCT_DEG + 2) {
+            top + 1 > 2 * OCT_DEG + 2) {
             if (cnt > 1)
                 *close = 1;
             if (fb == 0.0)
                 roots[nr++] = b;
             else if (fa != 0.0 && (fa < 0.0) != (fb < 0.0))
-                roots[nr++] = bracketed_root(p, n, a, b, fa, fb);
+                roots[nr++] = bracketed_root(p, n, n == 8 ? s : NULL, a, b, fa, fb);
             else {
                 /* no sign change: a double root (counted once) or one lost to rounding; its
                  * location is a root of p' */
@@ -388,7 +448,7 @@ static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, i
                 for (int i = 1; i <= n; ++i)
                     dp[i - 1] = i * p[i];
                 const double da = horner(dp, n - 1, a), db = horner(dp, n - 1, b);
-                roots[nr++] = (da != 0.0 && (da < 0.0) != (db < 0.0)) ? bracketed_root(dp, n - 1, a, b, da, db)
+                roots[nr++] = (da != 0.0 && (da < 0.0) != (db < 0.0)) ? bracketed_root(dp, n - 1, NULL, a, b, da, db)
                                                                       : 0.5 * (a + b);
             }
             continue;
@@ -407,19 +467,20 @@ static int real_roots(const sturm_seq *s, double lo, double hi, double *roots, i
             mid = a + 0.5 * (b - a) * (1.0 + 0x1p-5);
         }
         evals++;
-        /* right half first: roots come out ascending; halves without a root are not pushed */
+        /* the right half waits, the left one is next: roots come out ascending; halves without a
+         * root are dropped */
         if (vm > vb)
             stl[top] = mid, sth[top] = b, spl[top] = fm, sph[top] = fb, svl[top] = vm, svh[top] = vb, top++;
         if (va > vm)
-            stl[top] = a, sth[top] = mid, spl[top] = fa, sph[top] = fm, svl[top] = va, svh[top] = vm, top++;
+            b = mid, fb = fm, vb = vm, have = 1;
     }
     return nr;
 }
 
-/* The three quadrics transposed, kt[i][j] = k[j][i] and akt = |kt| (lane 3 zero): the evaluations below
+/* The three quadrics transposed, kt[i][j] = k[j][i] (lane 3 zero): the evaluations below
  * then run over j in the inner loop, which vectorises (the same sums in the same order as per j). */
 typedef struct {
-    double kt[10][4], akt[10][4];
+    CPOSE__GP3P_ALIGN16 double kt[10][4];
 } oct_quads;
 
 /* Term scales of the quadrics at z: S_j = sum_i |k_ji m_i(z)| (the denominator of the relative
@@ -428,31 +489,44 @@ OCT_INLINE void quadrics_scale(const oct_quads *q, const double z[3], double S[4
 {
     const double a = fabs(z[0]), b = fabs(z[1]), c = fabs(z[2]);
     const double am[9] = {a * a, b * b, c * c, a * b, a * c, b * c, a, b, c};
+    cpose__v2 lo = cpose__v2_abs(cpose__v2_ld(q->kt[9])), hi = cpose__v2_abs(cpose__v2_ld(q->kt[9] + 2));
+    for (int i = 0; i < 9; ++i) {
+        const cpose__v2 mm = cpose__v2_set(am[i], am[i]);
+        lo = cpose__v2_madd(lo, cpose__v2_abs(cpose__v2_ld(q->kt[i])), mm);
+        hi = cpose__v2_madd(hi, cpose__v2_abs(cpose__v2_ld(q->kt[i] + 2)), mm);
+    }
     double sj[4];
-    for (int j = 0; j < 4; ++j)
-        sj[j] = q->akt[9][j];
-    for (int i = 0; i < 9; ++i)
-        for (int j = 0; j < 4; ++j)
-            sj[j] += q->akt[i][j] * am[i];
+    cpose__v2_st(sj, lo), cpose__v2_st(sj + 2, hi);
     for (int j = 0; j < 4; ++j) /* sj = 0 only where every term vanishes, i.e. at z = 0 with no
                                   * constant term (a max, which vectorises) */
         S[j] = MAXD(sj[j], DBL_MIN);
 }
 
-/* Values of the quadrics at z; returns the relative residual max_j |f_j| / S_j. */
-OCT_INLINE double quadrics_value(const oct_quads *q, const double z[3], const double S[4], double f[4])
+/* Values of the quadrics at z (lane 3 is zero). */
+OCT_INLINE void quadrics_f(const oct_quads *q, const double z[3], double f[4])
 {
     const double a = z[0], b = z[1], c = z[2];
     const double m[9] = {a * a, b * b, c * c, a * b, a * c, b * c, a, b, c};
-    for (int j = 0; j < 4; ++j)
-        f[j] = q->kt[9][j];
-    for (int i = 0; i < 9; ++i)
-        for (int j = 0; j < 4; ++j)
-            f[j] += q->kt[i][j] * m[i];
+    cpose__v2 lo = cpose__v2_ld(q->kt[9]), hi = cpose__v2_ld(q->kt[9] + 2);
+    for (int i = 0; i < 9; ++i) {
+        const cpose__v2 mm = cpose__v2_set(m[i], m[i]);
+        lo = cpose__v2_madd(lo, cpose__v2_ld(q->kt[i]), mm);
+        hi = cpose__v2_madd(hi, cpose__v2_ld(q->kt[i] + 2), mm);
+    }
+    cpose__v2_st(f, lo), cpose__v2_st(f + 2, hi);
+}
+
+/* Values of the quadrics at z; returns the relative residual max_j |f_j| / S_j. */
+OCT_INLINE double quadrics_value(const oct_quads *q, const double z[3], const double S[4], double f[4])
+{
+    quadrics_f(q, z, f);
     const double r0 = fabs(f[0]) / S[0], r1 = fabs(f[1]) / S[1], r2 = fabs(f[2]) / S[2];
     return MAXD(r0, MAXD(r1, r2));
 }
 
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 static double residual(const oct_quads *q, const double z[3])
 {
     double f[4], S[4];
@@ -460,42 +534,68 @@ static double residual(const oct_quads *q, const double z[3])
     return quadrics_value(q, z, S, f);
 }
 
-/* Newton on the three quadrics down to rounding level (relative residual 4 eps, the stopping rule
- * of cpose__quadrics_polish, which the callers no longer need to run again); each step is kept only
- * if the residual drops. The Jacobian is formed only where a step is taken; the term scales of the
- * relative residual are those of the starting point (the iterates move by far less than their
- * size: a fixed weighting makes the "residual dropped" comparisons consistent, and saves a third
- * of each evaluation). */
-static double polish(const oct_quads *q, double z[3])
+/* The Newton step d = -J(z)^-1 f at z (J from the transposed coefficients); 0 if J is singular. */
+OCT_INLINE int newton_step(const oct_quads *q, const double z[3], const double f[4], double d[3])
 {
-    double f[4], S[4];
+    /* Jt[c][j] = d f_j / d z_c over the lanes j, (2 z_c) k = 2 (z_c k) exactly */
+    static const unsigned char tm[3][4] = {{0, 3, 4, 6}, {1, 3, 5, 7}, {2, 4, 5, 8}}; /* z_c^2, two cross, z_c */
+    static const unsigned char ov[3][2] = {{1, 2}, {0, 2}, {0, 1}};                   /* the other two */
+    double Jt[3][4];
+    for (int c = 0; c < 3; ++c) {
+        const cpose__v2 zc2 = cpose__v2_set(2.0 * z[c], 2.0 * z[c]), za = cpose__v2_set(z[ov[c][0]], z[ov[c][0]]),
+                     zb = cpose__v2_set(z[ov[c][1]], z[ov[c][1]]);
+        const double *k0 = q->kt[tm[c][0]], *k1 = q->kt[tm[c][1]], *k2 = q->kt[tm[c][2]], *k3 = q->kt[tm[c][3]];
+        const cpose__v2 lo = cpose__v2_add(cpose__v2_madd(cpose__v2_madd(cpose__v2_mul(zc2, cpose__v2_ld(k0)), cpose__v2_ld(k1), za), cpose__v2_ld(k2), zb), cpose__v2_ld(k3));
+        const cpose__v2 hi =
+            cpose__v2_add(cpose__v2_madd(cpose__v2_madd(cpose__v2_mul(zc2, cpose__v2_ld(k0 + 2)), cpose__v2_ld(k1 + 2), za), cpose__v2_ld(k2 + 2), zb), cpose__v2_ld(k3 + 2));
+        cpose__v2_st(Jt[c], lo), cpose__v2_st(Jt[c] + 2, hi);
+    }
+    const double J[3][3] = {{Jt[0][0], Jt[1][0], Jt[2][0]}, {Jt[0][1], Jt[1][1], Jt[2][1]},
+                            {Jt[0][2], Jt[1][2], Jt[2][2]}}; /* J[j][c] = d f_j / d z_c */
+    const double c0[3] = {J[1][1] * J[2][2] - J[1][2] * J[2][1], J[1][2] * J[2][0] - J[1][0] * J[2][2],
+                          J[1][0] * J[2][1] - J[1][1] * J[2][0]};
+    const double det = J[0][0] * c0[0] + J[0][1] * c0[1] + J[0][2] * c0[2];
+    if (!(fabs(det) > 0.0) || !isfinite(det))
+        return 0;
+    /* -J^-1 f by Cramer's rule (adjugate columns) */
+    const double adj[3][3] = {
+        {c0[0], J[0][2] * J[2][1] - J[0][1] * J[2][2], J[0][1] * J[1][2] - J[0][2] * J[1][1]},
+        {c0[1], J[0][0] * J[2][2] - J[0][2] * J[2][0], J[0][2] * J[1][0] - J[0][0] * J[1][2]},
+        {c0[2], J[0][1] * J[2][0] - J[0][0] * J[2][1], J[0][0] * J[1][1] - J[0][1] * J[1][0]}};
+    const double id = -1.0 / det;
+    for (int i = 0; i < 3; ++i)
+        d[i] = (adj[i][0] * f[0] + adj[i][1] * f[1] + adj[i][2] * f[2]) * id;
+    return 1;
+}
+
+/* Newton on the three quadrics down to rounding level (the callers need no polish of their own).
+ * The common case costs one evaluation and one step: a first Newton step below 1e-11 of the size
+ * of z means z was within ~1e-11 of a simple solution, and the step itself takes it to rounding
+ * level (quadratic convergence: the error after it is ~ |J^-1| |A| 1e-22); it is taken blindly and
+ * 0 returned. Otherwise the iteration is safeguarded on the relative residual max_j |f_j| / S_j
+ * (S_j = sum_i |k_ji m_i(z)| at the starting point: the iterates move by far less than their size,
+ * a fixed weighting makes the "residual dropped" comparisons consistent): a step is kept only if
+ * the residual drops, down to 4 eps, and a last step from a point at 1e-12 is taken blindly.
+ * Returns the final relative residual (0 after the blind first step). */
+/* The safeguarded iteration of polish (below), from z with values f and Newton step d (have_step). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static double polish_iterate(const oct_quads *q, double z[3], double f[4], double d[3], int have_step)
+{
+    double S[4];
     quadrics_scale(q, z, S);
-    double r = quadrics_value(q, z, S, f);
+    double r = MAXD(fabs(f[0]) / S[0], MAXD(fabs(f[1]) / S[1], fabs(f[2]) / S[2]));
     for (int it = 0; it < 8 && r > 4.0 * DBL_EPSILON; ++it) {
-        double Jt[3][4]; /* Jt[c][j] = d f_j / d z_c */
-        for (int j = 0; j < 4; ++j) {
-            Jt[0][j] = 2.0 * q->kt[0][j] * z[0] + q->kt[3][j] * z[1] + q->kt[4][j] * z[2] + q->kt[6][j];
-            Jt[1][j] = 2.0 * q->kt[1][j] * z[1] + q->kt[3][j] * z[0] + q->kt[5][j] * z[2] + q->kt[7][j];
-            Jt[2][j] = 2.0 * q->kt[2][j] * z[2] + q->kt[4][j] * z[0] + q->kt[5][j] * z[1] + q->kt[8][j];
-        }
-        const double J[3][3] = {{Jt[0][0], Jt[1][0], Jt[2][0]}, {Jt[0][1], Jt[1][1], Jt[2][1]},
-                                {Jt[0][2], Jt[1][2], Jt[2][2]}};
-        const double c0[3] = {J[1][1] * J[2][2] - J[1][2] * J[2][1], J[1][2] * J[2][0] - J[1][0] * J[2][2],
-                              J[1][0] * J[2][1] - J[1][1] * J[2][0]};
-        const double det = J[0][0] * c0[0] + J[0][1] * c0[1] + J[0][2] * c0[2];
-        if (!(fabs(det) > 0.0) || !isfinite(det))
+        if (it > 0)
+            have_step = newton_step(q, z, f, d);
+        if (!have_step)
             break;
-        /* z -= J^-1 f by Cramer's rule (adjugate columns) */
-        const double adj[3][3] = {
-            {c0[0], J[0][2] * J[2][1] - J[0][1] * J[2][2], J[0][1] * J[1][2] - J[0][2] * J[1][1]},
-            {c0[1], J[0][0] * J[2][2] - J[0][2] * J[2][0], J[0][2] * J[1][0] - J[0][0] * J[1][2]},
-            {c0[2], J[0][1] * J[2][0] - J[0][0] * J[2][1], J[0][0] * J[1][1] - J[0][1] * J[1][0]}};
-        const double id = 1.0 / det;
         double zn[3], fn[4];
         double dz = 0.0;
         for (int i = 0; i < 3; ++i) {
-            zn[i] = z[i] - (adj[i][0] * f[0] + adj[i][1] * f[1] + adj[i][2] * f[2]) * id;
-            dz = MAXD(dz, fabs(zn[i] - z[i]));
+            zn[i] = z[i] + d[i];
+            dz = MAXD(dz, fabs(d[i]));
         }
         if (r <= 1e-12 && dz <= 1e-10 * MAXD(1.0, MAXD(fabs(z[0]), MAXD(fabs(z[1]), fabs(z[2]))))) {
             /* the last step from a point at rounding level: taken without a new evaluation */
@@ -513,23 +613,61 @@ static double polish(const oct_quads *q, double z[3])
     return r;
 }
 
-/* e[i][m] = sum_j Qi[i][j] k[j][src[m]] (E = Q^-1 f), from the transposed coefficients */
+/* Newton on the three quadrics down to rounding level (the callers need no polish of their own).
+ * The common case costs one evaluation and one step: a first Newton step below 1e-11 of the size
+ * of z means z was within ~1e-11 of a simple solution, and the step itself takes it to rounding
+ * level (quadratic convergence: the error after it is ~ |J^-1| |A| 1e-22); it is taken blindly and
+ * 0 returned (94 % of the roots on the gP3P protocol). Otherwise the iteration is safeguarded on the
+ * relative residual max_j |f_j| / S_j (S_j = sum_i |k_ji m_i(z)| at the starting point: the
+ * iterates move by far less than their size, a fixed weighting makes the "residual dropped"
+ * comparisons consistent): a step is kept only if the residual drops, down to 4 eps, and a last
+ * step from a point at 1e-12 is taken blindly. Returns the final relative residual (0 after the
+ * blind first step). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static double polish(const oct_quads *q, double z[3])
+{
+    double f[4], d[3] = {0.0, 0.0, 0.0};
+    quadrics_f(q, z, f);
+    const int have_step = newton_step(q, z, f, d);
+    /* |d|_inf <= 1e-11 max(1, |z|_inf), compared as squares (no fabs) */
+    const double z0 = z[0] * z[0], z1 = z[1] * z[1], z2 = z[2] * z[2];
+    const double d0 = d[0] * d[0], d1 = d[1] * d[1], d2 = d[2] * d[2];
+    const double zmax2 = MAXD(1.0, MAXD(z0, MAXD(z1, z2))), dmax2 = MAXD(d0, MAXD(d1, d2));
+    if (have_step && dmax2 <= 1e-22 * zmax2) {
+        for (int i = 0; i < 3; ++i)
+            z[i] += d[i];
+        return 0.0;
+    }
+    return polish_iterate(q, z, f, d, have_step);
+}
+
+/* e[i][m] = sum_j Qi[i][j] k[j][src[m]] (E = Q^-1 f), from the transposed coefficients; rows 0, 1 in
+ * the two lanes (Qc[j] = (Qi[0][j], Qi[1][j])) */
 OCT_INLINE void fill_e(const double Qi[3][3], const oct_quads *oq, const int src[7], double e[3][7])
 {
-    for (int i = 0; i < 3; ++i)
-        for (int m = 0; m < 7; ++m) {
-            const double *kc = oq->kt[src[m]];
-            e[i][m] = Qi[i][0] * kc[0] + Qi[i][1] * kc[1] + Qi[i][2] * kc[2];
-        }
+    const cpose__v2 q0 = cpose__v2_set(Qi[0][0], Qi[1][0]), q1 = cpose__v2_set(Qi[0][1], Qi[1][1]),
+                    q2 = cpose__v2_set(Qi[0][2], Qi[1][2]);
+    for (int m = 0; m < 7; ++m) {
+        const double *kc = oq->kt[src[m]];
+        const cpose__v2 v = cpose__v2_madd(
+            cpose__v2_madd(cpose__v2_mul(q0, cpose__v2_set(kc[0], kc[0])), q1, cpose__v2_set(kc[1], kc[1])), q2,
+            cpose__v2_set(kc[2], kc[2]));
+        e[0][m] = cpose__v2_lo(v), e[1][m] = cpose__v2_hi(v);
+        e[2][m] = Qi[2][0] * kc[0] + Qi[2][1] * kc[1] + Qi[2][2] * kc[2];
+    }
 }
 
 /* Steps 2-4 for hidden variable hv with quadratic block Q; appends to sol[count..] (merging repeats
  * of solutions already there) and returns the new count or a negative status. *suspicious is set
  * when the result may be incomplete (clustered roots in h). */
-static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[][3],
-                        int count, int max_sol, int *suspicious)
+static int solve_hidden(const oct_quads *oq, int hv, double sol[][3], int count, int max_sol, int *suspicious)
 {
-    const int xv = hv == 0 ? 1 : 0, yv = hv == 2 ? 1 : 2;
+    const int xv = hv == 0 ? 1 : 0, yv = hv == 2 ? 1 : 2, cv = cross_idx(xv, yv);
+    double Q[3][3]; /* the quadratic block in (x, y): row j = quadric j's coefficients of x^2, xy, y^2 */
+    for (int j = 0; j < 3; ++j)
+        Q[j][0] = oq->kt[xv][j], Q[j][1] = oq->kt[cv][j], Q[j][2] = oq->kt[yv][j];
     /* 2. E = Q^-1 f: the remaining coefficients of each quadric, as e[.] of gp3p_internal.h */
     double Qi[3][3];
     {
@@ -646,36 +784,46 @@ static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[
         if (big) {
             M[0][0] = OCT_U3(rows[0][0]), M[0][1] = OCT_U2(rows[0][1]), M[0][2] = OCT_U2(rows[0][2]);
             M[1][0] = OCT_U3(rows[1][0]), M[1][1] = OCT_U2(rows[1][1]);
-            M[2][0] = OCT_U4(rows[2][0]), M[2][1] = OCT_U3(rows[2][1]), M[2][2] = OCT_U3(rows[2][2]);
         } else {
             M[0][0] = OCT_E3(rows[0][0]), M[0][1] = OCT_E2(rows[0][1]), M[0][2] = OCT_E2(rows[0][2]);
             M[1][0] = OCT_E3(rows[1][0]), M[1][1] = OCT_E2(rows[1][1]);
-            M[2][0] = OCT_E4(rows[2][0]), M[2][1] = OCT_E3(rows[2][1]), M[2][2] = OCT_E3(rows[2][2]);
         }
         M[1][2] = M[0][1]; /* the same entry */
+        /* kernel: the largest cross product of two rows; sine = its norm / product of the norms. Rows
+         * 0, 1 first; row 2 only when they are within 0.1 rad of each other (8 % of the roots). */
+        double best_n, best_s, v[3], rn[3]; /* squared row norms, sine^2 */
+        rn[0] = M[0][0] * M[0][0] + M[0][1] * M[0][1] + M[0][2] * M[0][2];
+        rn[1] = M[1][0] * M[1][0] + M[1][1] * M[1][1] + M[1][2] * M[1][2];
+        v[0] = M[0][1] * M[1][2] - M[0][2] * M[1][1], v[1] = M[0][2] * M[1][0] - M[0][0] * M[1][2];
+        v[2] = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+        best_n = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        best_s = rn[0] * rn[1] > 0.0 ? best_n / (rn[0] * rn[1]) : 0.0;
+        if (!(best_s >= 1e-2)) {
+            if (big)
+                M[2][0] = OCT_U4(rows[2][0]), M[2][1] = OCT_U3(rows[2][1]), M[2][2] = OCT_U3(rows[2][2]);
+            else
+                M[2][0] = OCT_E4(rows[2][0]), M[2][1] = OCT_E3(rows[2][1]), M[2][2] = OCT_E3(rows[2][2]);
+            rn[2] = M[2][0] * M[2][0] + M[2][1] * M[2][1] + M[2][2] * M[2][2];
+            if (!(best_n >= 0.0))
+                best_n = -1.0; /* NaN: any finite pair wins */
+            for (int pr = 1; pr < 3; ++pr) {
+                const int ia = pr == 2 ? 1 : 0, ib = 2;
+                const double *r0 = M[ia], *r1 = M[ib];
+                double cr[3] = {r0[1] * r1[2] - r0[2] * r1[1], r0[2] * r1[0] - r0[0] * r1[2],
+                                r0[0] * r1[1] - r0[1] * r1[0]};
+                double nn = cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2];
+                if (nn > best_n) {
+                    best_n = nn, v[0] = cr[0], v[1] = cr[1], v[2] = cr[2];
+                    best_s = rn[ia] * rn[ib] > 0.0 ? nn / (rn[ia] * rn[ib]) : 0.0;
+                }
+            }
+        }
 #undef OCT_E2
 #undef OCT_E3
 #undef OCT_E4
 #undef OCT_U2
 #undef OCT_U3
 #undef OCT_U4
-        /* kernel: the largest cross product of two rows; sine = its norm / product of the norms */
-        double best_n = -1.0, best_s = 0.0, v[3] = {0, 0, 0}, rn[3]; /* squared row norms, sine */
-        for (int i = 0; i < 3; ++i)
-            rn[i] = M[i][0] * M[i][0] + M[i][1] * M[i][1] + M[i][2] * M[i][2];
-        for (int pr = 0; pr < 3; ++pr) {
-            const int ia = pr == 2 ? 1 : 0, ib = pr == 0 ? 1 : 2;
-            const double *r0 = M[ia], *r1 = M[ib];
-            double cr[3] = {r0[1] * r1[2] - r0[2] * r1[1], r0[2] * r1[0] - r0[0] * r1[2],
-                            r0[0] * r1[1] - r0[1] * r1[0]};
-            double nn = cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2];
-            if (nn > best_n) {
-                best_n = nn, v[0] = cr[0], v[1] = cr[1], v[2] = cr[2];
-                best_s = rn[ia] * rn[ib] > 0.0 ? nn / (rn[ia] * rn[ib]) : 0.0; /* sine^2 */
-            }
-            if (pr == 0 && best_s >= 1e-2)
-                break; /* rows 0, 1 at an angle above 0.1 rad: a good kernel (polished below) */
-        }
         double cand[3][3];
         int ncand = 1;
         cand[0][0] = v[0], cand[0][1] = v[1], cand[0][2] = v[2];
@@ -736,8 +884,8 @@ static int solve_hidden(const oct_quads *oq, int hv, double Q[3][3], double sol[
         int accepted = 0;
         for (int ci = 0; ci < ncand; ++ci) {
             const double *w = cand[ci];
-            const double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-            if (!(wn > 0.0) || fabs(w[0]) <= 1e-8 * wn)
+            const double wn2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+            if (!(wn2 > 0.0) || w[0] * w[0] <= 1e-16 * wn2)
                 continue; /* (x, y) at infinity (|x| or |y| >= 1e8): not a finite solution */
             double z[3];
             z[hv] = h, z[xv] = w[1] / w[0], z[yv] = w[2] / w[0];
@@ -795,36 +943,38 @@ int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol)
 {
     if (!k || (!sol && max_sol > 0) || max_sol < 0)
         return CPOSE_ERR_INVALID_ARG;
-    /* finite input, and |k| for the residual scales: an exponent field of all ones (Inf, NaN) plus
-     * one exponent unit carries into the sign bit (integer ORs vectorise) */
+    /* transposed (two coefficients of all three quadrics per step), and finite: x - x is 0 for
+     * every finite x and NaN for Inf and NaN */
     oct_quads oq;
-    uint64_t nonfinite = 0;
-    for (int i = 0; i < 10; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            uint64_t u;
-            memcpy(&u, &k[j][i], sizeof u);
-            nonfinite |= (u & 0x7ff0000000000000ULL) + 0x0010000000000000ULL;
-            oq.kt[i][j] = k[j][i], oq.akt[i][j] = fabs(k[j][i]);
-        }
-        oq.kt[i][3] = oq.akt[i][3] = 0.0;
+    cpose__v2 fin = cpose__v2_set(0.0, 0.0);
+    for (int i = 0; i < 10; i += 2) {
+        const cpose__v2 a0 = cpose__v2_ld(k[0] + i), a1 = cpose__v2_ld(k[1] + i), a2 = cpose__v2_ld(k[2] + i);
+        fin = cpose__v2_add(fin, cpose__v2_add(cpose__v2_add(cpose__v2_sub(a0, a0), cpose__v2_sub(a1, a1)),
+                                               cpose__v2_sub(a2, a2)));
+        cpose__v2_st(oq.kt[i], cpose__v2_set(cpose__v2_lo(a0), cpose__v2_lo(a1)));
+        cpose__v2_st(oq.kt[i] + 2, cpose__v2_set(cpose__v2_lo(a2), 0.0));
+        cpose__v2_st(oq.kt[i + 1], cpose__v2_set(cpose__v2_hi(a0), cpose__v2_hi(a1)));
+        cpose__v2_st(oq.kt[i + 1] + 2, cpose__v2_set(cpose__v2_hi(a2), 0.0));
     }
-    if (nonfinite >> 63)
+    if (!(cpose__v2_lo(fin) + cpose__v2_hi(fin) == 0.0))
         return CPOSE_ERR_NONFINITE;
 
-    /* 1. hidden variables ranked by the conditioning of their quadratic block */
-    double ratio[3], Qs[3][3][3];
+    /* 1. hidden variables ranked by the conditioning of their quadratic block Q (row j: quadric j's
+     * coefficients of x^2, xy, y^2): squared Hadamard ratio det^2 / prod_j |row j|^2 */
+    double sq[6][4], ratio[3];
+    for (int i = 0; i < 6; ++i) { /* squares of the quadratic coefficients, the quadrics in the lanes */
+        const cpose__v2 lo = cpose__v2_ld(oq.kt[i]), hi = cpose__v2_ld(oq.kt[i] + 2);
+        cpose__v2_st(sq[i], cpose__v2_mul(lo, lo)), cpose__v2_st(sq[i] + 2, cpose__v2_mul(hi, hi));
+    }
     int order[3] = {0, 1, 2};
     for (int hv = 0; hv < 3; ++hv) {
-        const int xv = hv == 0 ? 1 : 0, yv = hv == 2 ? 1 : 2;
-        double (*Q)[3] = Qs[hv], prod = 1.0;
-        for (int j = 0; j < 3; ++j) {
-            Q[j][0] = k[j][xv], Q[j][1] = k[j][cross_idx(xv, yv)], Q[j][2] = k[j][yv];
-            prod *= Q[j][0] * Q[j][0] + Q[j][1] * Q[j][1] + Q[j][2] * Q[j][2];
-        }
-        const double det = Q[0][0] * (Q[1][1] * Q[2][2] - Q[1][2] * Q[2][1]) -
-                           Q[0][1] * (Q[1][0] * Q[2][2] - Q[1][2] * Q[2][0]) +
-                           Q[0][2] * (Q[1][0] * Q[2][1] - Q[1][1] * Q[2][0]);
-        ratio[hv] = prod > 0.0 ? det * det / prod : 0.0; /* squared Hadamard ratio */
+        const int xv = hv == 0 ? 1 : 0, yv = hv == 2 ? 1 : 2, cv = cross_idx(xv, yv);
+        const double *X = oq.kt[xv], *C = oq.kt[cv], *Y = oq.kt[yv]; /* Q[j] = (X[j], C[j], Y[j]) */
+        const double prod = ((sq[xv][0] + sq[cv][0]) + sq[yv][0]) * ((sq[xv][1] + sq[cv][1]) + sq[yv][1]) *
+                            ((sq[xv][2] + sq[cv][2]) + sq[yv][2]);
+        const double det = X[0] * (C[1] * Y[2] - Y[1] * C[2]) - C[0] * (X[1] * Y[2] - Y[1] * X[2]) +
+                           Y[0] * (X[1] * C[2] - C[1] * X[2]);
+        ratio[hv] = prod > 0.0 ? det * det / prod : 0.0;
     }
     for (int i = 0; i < 3; ++i) /* stable sort, descending ratio */
         for (int j = i + 1; j < 3; ++j)
@@ -845,7 +995,7 @@ int cpose__quadrics_octic(const double k[3][10], double sol[][3], int max_sol)
         if (pass > 0 && !(ratio[hv] >= 1e-12))
             break;
         int suspicious = 0;
-        const int st = solve_hidden(&oq, hv, Qs[hv], sol, count, max_sol, &suspicious);
+        const int st = solve_hidden(&oq, hv, sol, count, max_sol, &suspicious);
         if (st < 0)
             return pass == 0 ? st : count;
         count = st;

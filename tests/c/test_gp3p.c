@@ -917,6 +917,201 @@ START_TEST(test_far_points)
 }
 END_TEST
 
+/* Incidence distance of every point to its line in long double, relative to scale + |p_c| (the
+ * contract of gp3p.h); independent of the solver's own check. */
+static double pose_incidence_ld(const double pw[9], const double d[9], const double m[9], const cpose_pose *P,
+                                double scale)
+{
+    double worst = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        long double pc[3], r[3], dn = 0.0L, pn = 0.0L, rn = 0.0L;
+        for (int k = 0; k < 3; ++k)
+            pc[k] = (long double)P->R[3 * k] * pw[3 * i] + (long double)P->R[3 * k + 1] * pw[3 * i + 1] +
+                    (long double)P->R[3 * k + 2] * pw[3 * i + 2] + P->t[k];
+        const double *di = d + 3 * i;
+        r[0] = di[1] * pc[2] - di[2] * pc[1] + m[3 * i];
+        r[1] = di[2] * pc[0] - di[0] * pc[2] + m[3 * i + 1];
+        r[2] = di[0] * pc[1] - di[1] * pc[0] + m[3 * i + 2];
+        for (int k = 0; k < 3; ++k) dn += (long double)di[k] * di[k], pn += pc[k] * pc[k], rn += r[k] * r[k];
+        const double e = (double)(sqrtl(rn / dn) / (scale + sqrtl(pn)));
+        if (!(e <= worst)) worst = e;
+    }
+    return worst;
+}
+
+/* The default route accepts most poses by a bound on the incidence residual computed from the
+ * construction (fast_pose in gp3p.c) instead of evaluating it. Contract test of that replacement:
+ * every returned pose satisfies the three incidences to 1e-9 relative (evaluated independently, in
+ * long double) and is a rotation, on families that stress the bound: the paper's protocol, central
+ * data, nearly collinear points (the plane offsets ga_i of the bound), points near the far-point
+ * threshold of 8 s (the bound's depth test), tiny / huge scales and a far world origin, and random
+ * lines with no underlying pose (spurious roots). */
+START_TEST(test_incidence_bound)
+{
+    tu_rng g;
+    tu_seed(&g, 2024);
+    tu_worst w = { "default route, incidence (long double) / (s + |p_c|)", 0, 0 };
+    tu_worst wr = { "default route, |R^T R - I|", 0, 0 };
+    int poses = 0;
+    for (int fam = 0; fam < 9; ++fam) {
+        const int trials = tu_trials(fam < 2 ? 1500 : 400);
+        for (int trial = 0; trial < trials; ++trial) {
+            inst I;
+            make_instance(&g, fam == 1, &I);
+            double sc = 500.0;
+            if (fam == 2 || fam == 3) { /* third point 1e-4 / 1e-6 of the spread off the line p1 p2 */
+                const double off = fam == 2 ? 1e-4 : 1e-6;
+                double pc[9];
+                for (int i = 0; i < 3; ++i)
+                    for (int k = 0; k < 3; ++k)
+                        pc[3 * i + k] = I.R[3 * k] * I.pw[3 * i] + I.R[3 * k + 1] * I.pw[3 * i + 1] +
+                                        I.R[3 * k + 2] * I.pw[3 * i + 2] + I.t[k];
+                for (int k = 0; k < 3; ++k) pc[6 + k] = pc[k] + 0.37 * (pc[3 + k] - pc[k]) + off * 500.0 * tu_normal(&g);
+                const double u = tu_range(&g, 0, 100);
+                for (int k = 0; k < 3; ++k) I.x[6 + k] = pc[6 + k] - u * I.d[6 + k];
+                cpose_vec3_cross(I.x + 6, I.d + 6, I.m + 6);
+                for (int k = 0; k < 3; ++k) {
+                    double s = 0.0;
+                    for (int j = 0; j < 3; ++j) s += I.R[3 * j + k] * (pc[6 + j] - I.t[j]);
+                    I.pw[6 + k] = s;
+                }
+            } else if (fam == 4 || fam == 5) { /* rig of size 50, points at depth 1500 / 3000 (6-14 s) */
+                const double D = fam == 4 ? 1500.0 : 3000.0;
+                for (int i = 0; i < 3; ++i) {
+                    double pc[3], o[3], *d = I.d + 3 * i;
+                    for (int k = 0; k < 3; ++k) {
+                        pc[k] = tu_range(&g, -250, 250) + (k == 2 ? D : 0.0);
+                        o[k] = tu_range(&g, -25, 25);
+                        d[k] = pc[k] - o[k];
+                    }
+                    cpose_vec3_cross(o, d, I.m + 3 * i);
+                    for (int k = 0; k < 3; ++k)
+                        I.pw[3 * i + k] = I.R[k] * (pc[0] - I.t[0]) + I.R[3 + k] * (pc[1] - I.t[1]) + I.R[6 + k] * (pc[2] - I.t[2]);
+                }
+            } else if (fam == 6 || fam == 7) { /* everything scaled by 1e-6 / 1e6, the world moved by 1e3 of it */
+                const double f = fam == 6 ? 1e-6 : 1e6;
+                for (int e = 0; e < 9; ++e) I.pw[e] = (I.pw[e] + 5e5) * f, I.m[e] *= f;
+                sc = 500.0 * f;
+            } else if (fam == 8) { /* random lines, random world triangle: no underlying pose */
+                for (int e = 0; e < 9; ++e) I.pw[e] = tu_range(&g, -250, 250);
+                for (int i = 0; i < 3; ++i) {
+                    double x[3];
+                    tu_unit3(&g, I.d + 3 * i);
+                    for (int k = 0; k < 3; ++k) x[k] = tu_range(&g, -250, 250);
+                    cpose_vec3_cross(x, I.d + 3 * i, I.m + 3 * i);
+                }
+            }
+            cpose_pose P[8];
+            const int n = cpose_gp3p(I.pw, I.d, I.m, P);
+            ck_assert_int_ge(n, 0);
+            for (int s = 0; s < n; ++s) {
+                const double e = pose_incidence_ld(I.pw, I.d, I.m, &P[s], sc);
+                tu_worst_update(&w, e);
+                ck_assert_double_le(e, 1e-9);
+                double RtR[9], dev = 0.0;
+                for (int a = 0; a < 3; ++a)
+                    for (int b = 0; b < 3; ++b) {
+                        RtR[3 * a + b] = P[s].R[a] * P[s].R[b] + P[s].R[3 + a] * P[s].R[3 + b] + P[s].R[6 + a] * P[s].R[6 + b];
+                        dev = fmax(dev, fabs(RtR[3 * a + b] - (a == b)));
+                    }
+                tu_worst_update(&wr, dev);
+                ck_assert_double_le(dev, 1e-9);
+                ++poses;
+            }
+        }
+    }
+    printf("incidence bound contract: %d poses checked\n", poses);
+    tu_worst_report(&w);
+    tu_worst_report(&wr);
+}
+END_TEST
+
+/* Fuzz findings of the incidence bound (tests/fuzz/regressions/gp3p/ *-dirnorm-*): one direction of
+ * ~1e-162, whose |d|^2 underflows, normalised by the frames to |d| != 1, which broke the bound's
+ * assumption d × (d × m) = -m; a pose off its line by up to 3.5e-2 of the scale was returned. The
+ * bound now requires unit directions (and an orthonormal in-plane frame) to rounding, else the exact
+ * residual decides. Every returned pose must satisfy the incidences. */
+START_TEST(test_tiny_direction_bound)
+{
+    static const double pw[3][9] = {
+        {-3389405.6596437944, -122027.07543664862, 4373181.5963311139, -13027589.985167686, -6429561.9000566248,
+         -8143121.4251341494, 19084791.393850394, 7498281.6215716284, 8745683.9207530413},
+        {-8.9656401390402876e-07, -4.8902632452317243e-07, 1.2944535358114112e-05, 1.5868396191593636e-07,
+         -1.062283246756647e-05, 1.8624492085294567e-06, 6.3970446116051001e-06, -1.1262150613473513e-06,
+         6.4507757644649227e-06},
+        {-0.028676908599534732, 0.010944446848061232, 0.028553584803530818, 0.0081667668346896705,
+         -0.016629016321060657, -0.018015677487431232, -0.0019744732018291238, -0.054137196123083701,
+         -0.020585959227819074}};
+    static const double d[3][9] = {
+        {-3.3948012209354144e-163, 1.9790103686339645e-162, 3.7288166853643832e-162, 8280263.7012718571,
+         3367636.6261950424, 2774556.3156453259, -18072603.665599778, -18452091.536711935, 23940395.484468263},
+        {0, 1.6357404571262397e-162, 0, 5.8497953569891515e-06, 2.645833539912911e-05, 2.4735729152913838e-05,
+         3.7846432814116174e-08, -8.6771305087102384e-06, 3.5259661109726821e-06},
+        {-0.014027125668842811, -0.01016278595120346, -0.02894551972528742, -4.2753655917214671e+146,
+         4.1255860672157445e+147, -6.4294204845575262e+145, -4.536595480041102e-163, 4.3776642496473588e-162,
+         -6.8222656715032031e-164}};
+    static const double mo[9] = {-2.4472588827889198e-155, -1.5657144958946689e-155, 6.0817403179763871e-156,
+                                 -2547897419287.1602, -34149869205976.184, 49053469221671.883,
+                                 -41131089718426.297, 6775127756484.7812, -25827919412648.047};
+    static const double o1[9] = {-3.0628873965933426e-07, 9.2917236451689185e-07, -4.4000002677369191e-06,
+                                 -3.6620021302756776e-06, 2.4135993042366357e-06, -4.3502156874740226e-06,
+                                 2.5630920194719714e-06, 4.8531627393583545e-07, 3.5876467311199733e-06};
+    static const double o2[9] = {0.015111914258538006, -0.004889305065650427, 0.011244290707828527,
+                                 0.015111914258538006, -0.004889305065650427, 0.011244290707828527,
+                                 0.015111914258538006, -0.004889305065650427, 0.011244290707828527};
+    for (int c = 0; c < 3; ++c) {
+        double m[9], sc = 0.0;
+        for (int e = 0; e < 9; ++e) sc = fmax(sc, fabs(pw[c][e]));
+        cpose_pose P[8];
+        int n;
+        if (c == 0) {
+            for (int e = 0; e < 9; ++e) m[e] = mo[e];
+            n = cpose_gp3p(pw[c], d[c], m, P);
+        } else {
+            const double *o = c == 1 ? o1 : o2;
+            for (int i = 0; i < 3; ++i) cpose_vec3_cross(o + 3 * i, d[c] + 3 * i, m + 3 * i);
+            n = cpose_gp3p_rays(pw[c], o, d[c], c == 1 ? 0u : (CPOSE_FRONT_ONLY | CPOSE_GP3P_OCTIC), P);
+        }
+        ck_assert_int_ge(n, 0);
+        for (int s = 0; s < n; ++s) ck_assert_double_le(pose_incidence_ld(pw[c], d[c], m, &P[s], sc), 1e-9);
+    }
+}
+END_TEST
+
+/* The default route's re-orthonormalisation of the polar factor (|r1|, |r2| or r1.r2 off by more than
+ * 1e-14) and the bound recomputed from the misfit there: a fuzz-corpus instance with two identical
+ * lines (directions of 6.7e7), where it fires on two roots. Every returned pose is a rotation and
+ * satisfies the incidences. */
+START_TEST(test_polar_reorthonormalised)
+{
+    static const double pw[9] = {-0.003662464148240049, -0.0019766259492116386, 0.00047261207366573326,
+                                 -0.00089695297030545113, -0.0036888951588998973, 7.9892530961817753e-05,
+                                 -0.00057651505097774578, 0.0035926531246143027, 0.0013915790184446757};
+    static const double d[9] = {67108864.010717452, 32767.997141385673, -0.00079886383943969465,
+                                67108864.012928307, 32768.000055103803, 0.0080413461328674492,
+                                67108864.010717452, 32767.997141385673, -0.00079886383943969465};
+    static const double m[9] = {-16.354892914940965, 33494.824768136452, 47210.660724336529,
+                                -16.3549005903051, 33494.824773461594, 47210.660724500907,
+                                -16.354892914940965, 33494.824768136452, 47210.660724336529};
+    double sc = 0.0;
+    for (int e = 0; e < 9; ++e) sc = fmax(sc, fabs(pw[e]));
+    cpose_pose P[8];
+    const int n = cpose__gp3p_ex(pw, d, m, NULL, CPOSE_GP3P_OCTIC, P);
+    ck_assert_int_ge(n, 0);
+    for (int s = 0; s < n; ++s) {
+        const double e = pose_incidence_ld(pw, d, m, &P[s], sc);
+        printf("re-orthonormalised polar factor: pose %d incidence %.3g\n", s, e);
+        ck_assert_double_le(e, 1e-9);
+        double dev = 0.0;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                dev = fmax(dev, fabs(P[s].R[a] * P[s].R[b] + P[s].R[3 + a] * P[s].R[3 + b] + P[s].R[6 + a] * P[s].R[6 + b] -
+                                     (a == b)));
+        ck_assert_double_le(dev, 1e-9);
+    }
+}
+END_TEST
+
 START_TEST(test_deterministic_and_batch)
 {
     tu_rng g;
@@ -1042,6 +1237,9 @@ int main(void)
     tcase_add_test(tc, test_far_points);
     tcase_add_test(tc, test_recorded_clusters);
     tcase_add_test(tc, test_nearly_collinear);
+    tcase_add_test(tc, test_incidence_bound);
+    tcase_add_test(tc, test_tiny_direction_bound);
+    tcase_add_test(tc, test_polar_reorthonormalised);
     tcase_add_test(tc, test_deterministic_and_batch);
     tcase_add_test(tc, test_degenerate_inputs);
     suite_add_tcase(s, tc);

@@ -15,7 +15,10 @@ solutions; x and y follow from the kernel of M(h). The choice y L1 matters: x L1
 identically (checked below), y L1 and x L2 both give the eliminant.
 
 Emitted: cpose__octic_rows (entries of M as polynomials in h, degree <= 4) and cpose__octic_det
-(det M by a polynomial cross product, coefficients p[0..8] of h^0..h^8).
+(det M by a polynomial cross product, coefficients p[0..8] of h^0..h^8), both two polynomial
+coefficients per two-lane operation (cpose__v2 of gp3p_internal.h; conv_pairs plans the products and is
+checked against the convolution on random integers): rows ~330 and det ~340 instructions per call
+(435 and 469 as scalar code; tools/bench/results/gp3p.md, "gP3P, session 3").
 Usage: octic_codegen.py --out PATH   (deterministic; about 5 s)
 """
 import argparse
@@ -151,6 +154,92 @@ class PolyEmitter:
         return PolyVal(c, sv)
 
 
+class VPolyEmitter:
+    """PolyEmitter's arithmetic two coefficients per two-lane operation (cpose__v2, gp3p_internal.h):
+    every polynomial lives in a local array padded with zeros to an even length, sums are pairwise,
+    and a product p_i (q_j, q_j+1) is one multiply and one add (conv_pairs). The exact values are
+    tracked as in PolyEmitter (the same polynomials)."""
+
+    def __init__(self, lines):
+        self.lines = lines
+
+    def _new(self, name, n):
+        npad = 2 * ((n + 1) // 2)
+        self.lines.append(f"    CPOSE__GP3P_ALIGN16 double {name}[{npad}];")
+        return npad
+
+    def leaf(self, i, js):
+        # copied to aligned locals (rows of e are not 16-byte aligned: in-place reads cost more)
+        name = f"le{i}_{js[0]}"
+        npad = self._new(name, len(js))
+        for t in range(npad // 2):
+            j0 = js[2 * t]
+            if 2 * t + 1 < len(js):
+                self.lines.append(f"    cpose__v2_st({name} + {2 * t}, cpose__v2_ld(&e[{i}][{j0}]));")
+            else:
+                self.lines.append(f"    cpose__v2_st({name} + {2 * t}, cpose__v2_set(e[{i}][{j0}], 0.0));")
+        P = PolyVal([f"{name}[{d}]" for d in range(len(js))], [e[i][j] for j in js])
+        P.arr, P.n = name, npad
+        P.el = lambda d, name=name: f"{name}[{d}]"
+        return P
+
+    def lin(self, name, terms):
+        n = max(len(P.c) for _, P in terms)
+        npad = self._new(name[:-1], n)
+        for t in range(npad // 2):
+            expr = None
+            for sg, P in terms:
+                if 2 * t >= len(P.c):
+                    continue
+                v = f"cpose__v2_ld({P.arr} + {2 * t})"
+                if expr is None:
+                    expr = v if sg > 0 else f"cpose__v2_sub(cpose__v2_set(0.0, 0.0), {v})"
+                else:
+                    expr = f"cpose__v2_{'add' if sg > 0 else 'sub'}({expr}, {v})"
+            self.lines.append(f"    cpose__v2_st({name[:-1]} + {2 * t}, {expr});")
+        sv = []
+        for d in range(n):
+            val = 0
+            for sg, P in terms:
+                if d < len(P.s):
+                    val += sg * P.s[d]
+            sv.append(sp.expand(val))
+        P = PolyVal([f"{name[:-1]}[{d}]" for d in range(n)], sv)
+        P.arr, P.n = name[:-1], npad
+        P.el = lambda d, nm=name[:-1]: f"{nm}[{d}]"
+        return P
+
+    def mul(self, name, P, Q):
+        dp, dq = len(P.c) - 1, len(Q.c) - 1
+        n = dp + dq + 1
+        npad = self._new(name[:-1], n)
+        plan = conv_pairs(dp, dq, Q.n)
+        for t in range(npad // 2):
+            expr = None
+            for (i, j0, kind) in plan.get(t, []):
+                if kind == "ld":
+                    q = f"cpose__v2_ld({Q.arr} + {j0})"
+                elif kind == "lo":
+                    q = f"cpose__v2_set({Q.el(j0)}, 0.0)"
+                else:
+                    q = f"cpose__v2_set(0.0, {Q.el(j0 + 1)})"
+                term = f"cpose__v2_mul(cpose__v2_set({P.el(i)}, {P.el(i)}), {q})"
+                expr = term if expr is None else f"cpose__v2_add({expr}, {term})"
+            self.lines.append(f"    cpose__v2_st({name[:-1]} + {2 * t}, {expr});")
+        sv = []
+        for d in range(n):
+            val = 0
+            for i in range(dp + 1):
+                j = d - i
+                if 0 <= j <= dq:
+                    val += P.s[i] * Q.s[j]
+            sv.append(sp.expand(val))
+        R = PolyVal([f"{name[:-1]}[{d}]" for d in range(n)], sv)
+        R.arr, R.n = name[:-1], npad
+        R.el = lambda d, nm=name[:-1]: f"{nm}[{d}]"
+        return R
+
+
 def structured_rows(em):
     """M(h) from A_i = e[i][0] + e[i][1] h, B_i = e[i][2] + e[i][3] h, G_i = e[i][4] + e[i][5] h + e[i][6] h^2
     (E_1, E_2, E_3 = e[0], e[1], e[2]). Reducing x^2, xy, y^2 by E1..E3 by hand:
@@ -187,6 +276,106 @@ def c_expr(expr):
     return s
 
 
+def conv_pairs(dp, dq, slots_q):
+    """Plan of the product P Q (degrees dp, dq; Q's coefficients stored at j < slots_q, zero beyond
+    dq) in coefficient pairs (2t, 2t + 1): per pair a list of (i, j0, kind), the term p_i (q_j0, q_j0+1)
+    with kind 'ld' (one two-lane load; a lane beyond dq reads a stored zero), 'lo' (only q_j0) or 'hi'
+    (only q_j0+1)."""
+    plan = {}
+    for t in range((dp + dq) // 2 + 1):
+        for i in range(dp + 1):
+            j0 = 2 * t - i
+            in0, in1 = 0 <= j0 <= dq, 0 <= j0 + 1 <= dq
+            if not (in0 or in1):
+                continue
+            if j0 >= 0 and j0 + 1 < slots_q:
+                kind = "ld"
+            elif in0:
+                kind = "lo"
+            else:
+                kind = "hi"
+            plan.setdefault(t, []).append((i, j0, kind))
+    return plan
+
+
+def emit_det(lines, deg):
+    """det M = row0 . (row1 x row2) with two polynomial coefficients per two-lane operation
+    (gp3p_internal.h): each product term p_i (q_j, q_j+1) is one multiply and one add. The plan is
+    checked here on random integers against the direct convolution (exact in double)."""
+    rng = random.Random(5)
+    lines.append(f"/* Entry degrees in h: {deg}. det M = row0 . (row1 x row2), degree <= 8, two coefficients per")
+    lines.append(" * two-lane operation (cpose__v2, gp3p_internal.h). */")
+    lines.append("void cpose__octic_det(const double rows[3][3][5], double p[9])")
+    lines.append("{")
+    comps = ((1, 2), (2, 0), (0, 1))
+    cdeg = [max(deg[1][j] + deg[2][k], deg[1][k] + deg[2][j]) for (j, k) in comps]
+    lines.append(f"    CPOSE__GP3P_ALIGN16 double cr[3][{2 * ((max(cdeg) + 2) // 2)}];")
+
+    def emit_product(acc, first, Pc, dp, Qc, dq, slots, sign, bname):
+        """acc[t] (+|-)= P Q in pairs; Pc(i), Qc(j) give C expressions; first: set of unset acc[t]."""
+        plan = conv_pairs(dp, dq, slots)
+        for i in range(dp + 1):
+            lines.append(f"    const cpose__v2 {bname}{i} = cpose__v2_set({Pc(i)}, {Pc(i)});")
+        for t in sorted(plan):
+            for (i, j0, kind) in plan[t]:
+                if kind == "ld":
+                    q = f"cpose__v2_ld(&{Qc(j0)})"
+                elif kind == "lo":
+                    q = f"cpose__v2_set({Qc(j0)}, 0.0)"
+                else:
+                    q = f"cpose__v2_set(0.0, {Qc(j0 + 1)})"
+                term = f"cpose__v2_mul({bname}{i}, {q})"
+                if t in first:
+                    first.discard(t)
+                    lines.append(f"    {acc}{t} = {term if sign > 0 else 'cpose__v2_sub(cpose__v2_set(0.0, 0.0), ' + term + ')'};")
+                else:
+                    op = "cpose__v2_add" if sign > 0 else "cpose__v2_sub"
+                    lines.append(f"    {acc}{t} = {op}({acc}{t}, {term});")
+        return plan
+
+    # numeric check of the plans: a pairwise evaluation equals the convolution
+    def check(dp, dq, slots):
+        P = [rng.randint(-9, 9) for _ in range(dp + 1)]
+        Q = [rng.randint(-9, 9) for _ in range(dq + 1)] + [0] * (slots - dq - 1)
+        plan = conv_pairs(dp, dq, slots)
+        out = [0] * (2 * (max(plan) + 1))
+        for t, terms in plan.items():
+            for (i, j0, kind) in terms:
+                lo = Q[j0] if kind in ("ld", "lo") else 0
+                hi = Q[j0 + 1] if kind in ("ld", "hi") else 0
+                out[2 * t] += P[i] * lo
+                out[2 * t + 1] += P[i] * hi
+        ref = [sum(P[i] * Q[d - i] for i in range(dp + 1) if 0 <= d - i <= dq) for d in range(dp + dq + 1)]
+        assert out[:len(ref)] == ref and all(v == 0 for v in out[len(ref):]), (dp, dq)
+
+    for comp, (j, k) in enumerate(comps):
+        npair = cdeg[comp] // 2 + 1
+        acc = f"c{comp}_"
+        lines.append("    cpose__v2 " + ", ".join(f"{acc}{t}" for t in range(npair)) + ";")
+        first = set(range(npair))
+        check(deg[1][j], deg[2][k], 5)
+        check(deg[1][k], deg[2][j], 5)
+        emit_product(acc, first, lambda i, j=j: f"rows[1][{j}][{i}]", deg[1][j],
+                     lambda jj, k=k: f"rows[2][{k}][{jj}]", deg[2][k], 5, 1, f"a{comp}_")
+        emit_product(acc, first, lambda i, k=k: f"rows[1][{k}][{i}]", deg[1][k],
+                     lambda jj, j=j: f"rows[2][{j}][{jj}]", deg[2][j], 5, -1, f"b{comp}_")
+        assert not first
+        for t in range(npair):
+            lines.append(f"    cpose__v2_st(&cr[{comp}][{2 * t}], {acc}{t});")
+    lines.append("    cpose__v2 " + ", ".join(f"p_{t}" for t in range(5)) + ";")
+    first = set(range(5))
+    for comp in range(3):
+        stored = 2 * (cdeg[comp] // 2 + 1)  # the pairs written above
+        check(deg[0][comp], cdeg[comp], stored)
+        emit_product("p_", first, lambda i, comp=comp: f"rows[0][{comp}][{i}]", deg[0][comp],
+                     lambda jj, comp=comp: f"cr[{comp}][{jj}]", cdeg[comp], stored, 1, f"r{comp}_")
+    assert not first
+    for t in range(4):
+        lines.append(f"    cpose__v2_st(p + {2 * t}, p_{t});")
+    lines.append("    p[8] = cpose__v2_lo(p_4);")
+    lines.append("}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
@@ -204,7 +393,7 @@ def main():
     lines.append(" * of structured_rows() in the generator (checked there against the reduced syzygies). */")
     lines.append("void cpose__octic_rows(const double e[3][7], double rows[3][3][5])")
     lines.append("{")
-    em = PolyEmitter(lines)
+    em = VPolyEmitter(lines)
     srows = structured_rows(em)
     # quadrics_octic.c evaluates M[1][2] as M[0][1] (the same polynomial lx, the same C names)
     assert srows[0][1] is srows[1][2]
@@ -217,39 +406,16 @@ def main():
             # the structured form is the same polynomial (exact arithmetic)
             assert sp.expand(sum(co * h ** d for d, co in enumerate(S.s)) - rows[r][c]) == 0, (r, c)
             degs.append(P.degree())
-            for d in range(5):
-                val = S.c[d] if d < len(S.c) else "0.0"
-                lines.append(f"    rows[{r}][{c}][{d}] = {val};")
+            for t in range(2):
+                if 2 * t < len(S.c):
+                    lines.append(f"    cpose__v2_st(&rows[{r}][{c}][{2 * t}], cpose__v2_ld({S.arr} + {2 * t}));")
+                else:
+                    lines.append(f"    cpose__v2_st(&rows[{r}][{c}][{2 * t}], cpose__v2_set(0.0, 0.0));")
+            lines.append(f"    rows[{r}][{c}][4] = {S.c[4] if len(S.c) > 4 else '0.0'};")
     lines.append("}")
     lines.append("")
     deg = [degs[3 * r:3 * r + 3] for r in range(3)]
-    lines.append(f"/* Entry degrees in h: {deg}. det M = row0 . (row1 x row2), degree <= 8. */")
-    lines.append("void cpose__octic_det(const double rows[3][3][5], double p[9])")
-    lines.append("{")
-    lines.append("    double cr[3][9];")
-    # cross product components of rows 1 and 2, polynomial products unrolled
-    for comp, (j, k) in enumerate(((1, 2), (2, 0), (0, 1))):
-        terms = {}
-        for da in range(deg[1][j] + 1):
-            for db in range(deg[2][k] + 1):
-                terms.setdefault(da + db, []).append(f"+ rows[1][{j}][{da}] * rows[2][{k}][{db}]")
-        for da in range(deg[1][k] + 1):
-            for db in range(deg[2][j] + 1):
-                terms.setdefault(da + db, []).append(f"- rows[1][{k}][{da}] * rows[2][{j}][{db}]")
-        for d in range(max(terms) + 1):
-            s = " ".join(terms[d])
-            s = s[2:] if s.startswith("+ ") else "-" + s[2:]
-            lines.append(f"    cr[{comp}][{d}] = {s};")
-    cdeg = [max(deg[1][j] + deg[2][k], deg[1][k] + deg[2][j]) for (j, k) in ((1, 2), (2, 0), (0, 1))]
-    for d in range(9):
-        t = []
-        for comp in range(3):
-            for da in range(deg[0][comp] + 1):
-                db = d - da
-                if 0 <= db <= cdeg[comp]:
-                    t.append(f"rows[0][{comp}][{da}] * cr[{comp}][{db}]")
-        lines.append(f"    p[{d}] = {' + '.join(t) if t else '0.0'};")
-    lines.append("}")
+    emit_det(lines, deg)
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")
 
