@@ -60,9 +60,9 @@
  * well conditioned relative to the depths (an error bound with a measured margin of ~100, ~98 %
  * of the poses of the benchmark protocols); elsewhere the frames and the two points other than the
  * anchor are tested directly (finite, nonzero R X + t required: coordinates near DBL_MAX can
- * overflow it). Instructions per call (callgrind, tools/bench/callgrind_minimal.sh, session 3):
- * 1,473 on the cube protocol, 1,867 perspective (session 2: 1,969 / 2,521; PoseLib's Ding P3P:
- * 1,525); tools/bench/results/octic_p3p.md, "P3P, session 3".
+ * overflow it). Instructions per call (callgrind, tools/bench/callgrind_minimal.sh, session 3b):
+ * 1,440 on the cube protocol, 1,749 perspective (session 3: 1,473 / 1,867; session 2: 1,969 / 2,521;
+ * PoseLib's Ding P3P: 1,525); tools/bench/results/octic_p3p.md, "P3P, session 3" and "3b".
  */
 #include <float.h>
 #include <math.h>
@@ -982,9 +982,19 @@ static inline p3v v_splat(double a) { return v_make(a, a); }
  * edge and vertex 1 resolve the rotation better than the edge-12 frames did (test_p3p median
  * 3.41e-16 -> 3.02e-16 at 3e-16), so the looser stop (3.05e-16; bench_p3p.py, 1e5 trials: cube
  * 3.04e-16, perspective 6.87e-16, against 3.34e-16 / 7.06e-16 before) keeps the median accuracy above
- * the previous level for ~50 / ~80 instructions less per call (the p99 moves by +4 / +5 %). */
+ * the previous level for ~50 / ~80 instructions less per call (the p99 moves by +4 / +5 %).
+ * After a step the iteration also stops without evaluating the residual again when the step x itself
+ * is small: the residuals are quadratic in l, so r(l - x) = r(l) - J x + Q(x) exactly, with
+ * Q_ij(x) = (x_i - x_j)^2 + 2 d_ij x_i x_j, |Q_ij| <= 8 max|x|^2 <= 8 |x|^2 (d <= 2); with J x = r up
+ * to the rounding of the solve, |x|^2 <= tq = 1.25e-17 s_min leaves 1e-16 s_min plus the rounding of
+ * the new depths (which a re-evaluation would only re-sample: the old second steps, 25 % of the
+ * stepped candidates, were mostly that). Measured on the benchmark instances: true (long double)
+ * relative residual after such a stop <= 4.7e-15 (perspective; 1.6e-15 cube), worst proved-pose
+ * residual 3.6e-3 of the validation bound (margin > 270). Saves one evaluation per stepped candidate
+ * (~60 % of the candidates on the perspective protocol). A zero or NaN determinant needs no test:
+ * it makes x and then every residual non-finite, and the candidate is dropped (conv = 0). */
 typedef struct {
-    double d0, d1, d2, e0, e1, e2, s0, s1, s2, t0, t1, t2;
+    double d0, d1, d2, e0, e1, e2, s0, s1, s2, t0, t1, t2, tq;
 } gn_consts;
 
 static inline int refine_fast(double *pl0, double *pl1, double *pl2, const gn_consts *gc)
@@ -1007,14 +1017,18 @@ static inline int refine_fast(double *pl0, double *pl1, double *pl2, const gn_co
         const double a = u01 + d0 * l1, b = -u01 + d0 * l0;
         const double cc = u02 + d1 * l2, e = -u02 + d1 * l0;
         const double f = u12 + d2 * l2, g = -u12 + d2 * l1;
-        const double det = -(a * e * f + b * cc * g);
-        if (!(fabs(det) > 0.0))
-            break;
-        const double k = 0.5 / det;
-        const double x0 = (-e * f * r0 - b * g * r1 + b * e * r2) * k;
-        const double x1 = (-cc * g * r0 + a * g * r1 - a * e * r2) * k;
+        /* J^-1 r by cofactors, the products shared with the determinant */
+        const double ef = e * f, ccg = cc * g;
+        const double k = -0.5 / (a * ef + b * ccg);
+        const double x0 = (-ef * r0 - b * g * r1 + b * e * r2) * k;
+        const double x1 = (-ccg * r0 + a * g * r1 - a * e * r2) * k;
         const double x2 = (cc * f * r0 - a * f * r1 - b * cc * r2) * k;
         l0 -= x0, l1 -= x1, l2 -= x2;
+        /* a small step leaves a residual at rounding (see above): no re-evaluation */
+        if (x0 * x0 + x1 * x1 + x2 * x2 <= gc->tq) {
+            conv = 2;
+            break;
+        }
     }
     *pl0 = l0, *pl1 = l1, *pl2 = l2;
     if (!conv)
@@ -1164,6 +1178,7 @@ static int p3p_fast(const double X[9], const double bearings[9], cpose_pose pose
      * bound's |t| term is folded into the per-call constant and the l_max coefficient */
     const double val_round = 100.0 * DBL_EPSILON / 0.35e-9, val_shape = val_round * (kap * kap + 1.75);
     const double val_c = val_round * kap * kap * Lr + val_round * (4.0 * xom + Lr);
+    const double lcap = 1e4 * Lr; /* l_max / |E23| <= 1e4 */
 
     /* the pencil (p3p_core) */
     const double s21 = S2 - S1;
@@ -1248,13 +1263,15 @@ static int p3p_fast(const double X[9], const double bearings[9], cpose_pose pose
     const p3v sw00 = v_splat(w00), sw01 = v_splat(w01), sw02 = v_splat(w02), sw10 = v_splat(w10), sw11 = v_splat(w11);
     const p3v sw12 = v_splat(w12), sw20 = v_splat(w20), sw21 = v_splat(w21), sw22 = v_splat(w22);
     const p3v sxo0 = v_splat(xo0), sxo1 = v_splat(xo1), sxo2 = v_splat(xo2);
-    /* refine_fast's constants: 2 d_ij and the tolerance 4e-16 s (see refine_fast) */
+    /* refine_fast's constants: 2 d_ij, the tolerance 4e-16 s and the step bound tq (see refine_fast) */
     const gn_consts gc = {dd[0], dd[1], dd[2], 2.0 * dd[0], 2.0 * dd[1], 2.0 * dd[2], S0, S1, S2,
-                          4e-16 * S0, 4e-16 * S1, 4e-16 * S2};
+                          4e-16 * S0, 4e-16 * S1, 4e-16 * S2, 1.25e-17 * MIND(S0, MIND(S1, S2))};
     for (int ci = 0; ci < ninit; ++ci) {
         double lo = init[ci][0], la = init[ci][1], lb = init[ci][2];
         const int conv = refine_fast(&lo, &la, &lb, &gc);
-        if (!conv || !(lo > 0.0 && la > 0.0 && lb > 0.0))
+        /* (conv != 0: the depths are finite) */
+        const double lmin = MIND(lo, MIND(la, lb)), lmax = MAXD(lo, MAXD(la, lb));
+        if (!conv || !(lmin > 0.0))
             continue;
         int dup = 0;
         for (int o = 0; o < count && !dup; ++o)
@@ -1291,8 +1308,7 @@ static int p3p_fast(const double X[9], const double bearings[9], cpose_pose pose
         /* Validation: proved by p3p_core's bound (with |t| bounded as above, l_max / |E23| <= 1e4) when
          * |n_c| > 0 (then B_c, R and t are finite: the depths are, conv == 2, and |X_1|_max <= 1e300),
          * else evaluated */
-        const double lmin = MIND(lo, MIND(la, lb)), lmax = MAXD(lo, MAXD(la, lb));
-        if (!(conv == 2 && val_c + val_shape * lmax <= lmin && lmax * inv23 <= 1e4 && ncn2 > 0.0)) {
+        if (!(conv == 2 && val_c + val_shape * lmax <= lmin && lmax <= lcap && ncn2 > 0.0)) {
             const double t1n = fabs(t0) + fabs(t1) + fabs(t2);
             if (!(t1n < INFINITY))
                 continue;

@@ -127,6 +127,56 @@ START_TEST(test_random_ground_truth)
 }
 END_TEST
 
+/* The perspective protocol of tools/bench (points in front of a pinhole camera, z in [100, 600], lateral
+ * +-250): 2.0 poses per instance, and the one where most candidates take a Gauss-Newton step (~60 %),
+ * stopped by the size of the step (see refine_fast). Every returned pose on its bearings, R orthonormal
+ * to rounding, the ground truth found, and the accuracy of the benchmark (median 6.9e-16, p99 6.1e-14
+ * on 1e5 trials; PoseLib 1.2e-15 / 2.0e-13) kept to within a factor of ~2 / ~3. */
+START_TEST(test_random_perspective)
+{
+    tu_rng g;
+    tu_seed(&g, 3307);
+    enum { T = 20000 };
+    static double rerr[T];
+    int miss = 0, total = 0;
+    tu_worst wa = {"p3p perspective bearing misalignment (rad)", 0, 0};
+    tu_worst wr = {"p3p perspective |R^T R - I|", 0, 0};
+    for (int k = 0; k < T; ++k) {
+        double R[9], t[3], X[9], F[9];
+        cpose_pose poses[4];
+        instance(&g, 250.0, 100.0, R, t, X, F);
+        int n = cpose_p3p(X, F, poses);
+        ck_assert_int_ge(n, 0);
+        ck_assert_int_le(n, 4);
+        total += n;
+        for (int i = 0; i < n; ++i) {
+            double a = alignment(&poses[i], X, F);
+            tu_worst_update(&wa, a);
+            ck_assert_msg(a < 1e-9, "instance %d pose %d misaligned by %.3e", k, i, a);
+            double RtR[9], orth = 0.0;
+            cpose_mat3_mul_tn(poses[i].R, poses[i].R, RtR);
+            for (int e = 0; e < 9; ++e)
+                orth = fmax(orth, fabs(RtR[e] - (e % 4 == 0)));
+            tu_worst_update(&wr, orth);
+            ck_assert(orth < 1e-14);
+            ck_assert(cpose_mat3_det(poses[i].R) > 0.0);
+        }
+        rerr[k] = best_match(poses, n, R, t, 250.0, NULL);
+        if (!(rerr[k] < 1e-6))
+            miss++;
+    }
+    qsort(rerr, T, sizeof rerr[0], cmp_double);
+    printf("p3p perspective: %d/%d without the ground truth, median rotation error %.3e, 99th pct %.3e, "
+           "mean #solutions %.4f\n",
+           miss, T, rerr[T / 2], rerr[(T * 99) / 100], (double)total / T);
+    tu_worst_report(&wa);
+    tu_worst_report(&wr);
+    ck_assert_int_le(miss, 2);
+    ck_assert(rerr[T / 2] < 1.5e-15);
+    ck_assert(rerr[(T * 99) / 100] < 2e-13);
+}
+END_TEST
+
 START_TEST(test_vs_gp3p)
 {
     /* the same instance through the generalized solver with all ray origins at the centre */
@@ -750,6 +800,7 @@ int main(void)
     TCase *tc = tcase_create("p3p");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, test_random_ground_truth);
+    tcase_add_test(tc, test_random_perspective);
     tcase_add_test(tc, test_vs_gp3p);
     tcase_add_test(tc, test_near_degenerate);
     tcase_add_test(tc, test_far_vertex);
