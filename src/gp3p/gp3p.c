@@ -466,19 +466,25 @@ int cpose__gp3p_depth_space(const cpose__gp3p_frame *f, cpose__gp3p_depths *D, d
     return CPOSE_OK;
 }
 
-/* Incidence distance of the three points to their lines, relative to s + |p_c - o| (normalised
- * units: 1 + |p_c'|); returns the worst. */
+/* Incidence distance of the three points to their lines, relative to s + min(|p_c - o|, |p_c|)
+ * (normalised units: 1 + min(|p_c'|, |p_c' + o / s|)); returns the worst. The frame origin o (the
+ * lines' nearest point) is far from the data when the lines are nearly parallel: relative to
+ * |p_c - o| alone, a pose off its lines by 4e-5 of the caller's scale passed (fuzz finding 19:
+ * lines 1.4e-7 rad apart, coordinates 1e16). The caller's frame is a data scale too, so the
+ * smaller of the two distances is the yardstick. */
 static double incidence_residual(const cpose__gp3p_frame *f, const double R[9], const double t[3], double *depth)
 {
     double worst = 0.0, dmax = 0.0;
+    const double rs = 1.0 / f->s;
     for (int i = 0; i < 3; ++i) {
-        double pc[3], r[3];
+        double pc[3], r[3], pu[3];
         cpose__mat3_vec(R, f->p + 3 * i, pc);
         for (int k = 0; k < 3; ++k) pc[k] += t[k];
         cpose__vec3_cross(f->d + 3 * i, pc, r);
         for (int k = 0; k < 3; ++k) r[k] += f->m[3 * i + k];
-        double dp = sqrt(cpose__vec3_dot(pc, pc));
-        double e = sqrt(cpose__vec3_dot(r, r)) / (1.0 + dp);
+        for (int k = 0; k < 3; ++k) pu[k] = pc[k] + f->o[k] * rs;
+        double dp = sqrt(cpose__vec3_dot(pc, pc)), du = sqrt(cpose__vec3_dot(pu, pu));
+        double e = sqrt(cpose__vec3_dot(r, r)) / (1.0 + (du < dp ? du : dp));
         if (!(e <= worst)) worst = e;
         if (dp > dmax) dmax = dp;
     }

@@ -276,6 +276,41 @@ START_TEST(test_gp3p_overflowing_moment)
 }
 END_TEST
 
+/* Three nearly parallel rays (1.4e-7 rad) with coordinates of 1e16 (fuzz_gp3p, entry gp3p_rays,
+ * regressions/gp3p/gp3p_rays-nearparallel-7a1c, finding 19): the solver's incidence test was relative
+ * to the distance from its normalised frame's origin, the lines' nearest point, which is ~1e23 away
+ * for such lines, and a pose off its line by 4e-5 of the caller's scale passed. Every returned pose
+ * must meet the incidence tolerance (1e-9) relative to the caller's scale, on both routes. */
+START_TEST(test_gp3p_nearly_parallel_far_lines)
+{
+    const double pw[9] = {-3.3557883479112296, 1e16, 1e16, 3, 1e16, 9.9999999999999997e-155,
+                          9.9999999999999997e-155, 1, 1e16};
+    const double d[9] = {0, 1e16, 0, -1e-300, 1e154, 1e-300, 0, 1e8, -14};
+    const double o[9] = {2, 1e16, 1e16, 1e16, 2, 1e16, 3, 1e16, 9.9999999999999997e-155};
+    static const unsigned flags[] = {0u, CPOSE_GP3P_PEP14, CPOSE_FRONT_ONLY};
+    for (int f = 0; f < 3; ++f) {
+        cpose_pose P[8];
+        int r = cpose_gp3p_rays(pw, o, d, flags[f], P);
+        ck_assert_msg(r >= 0 || r == CPOSE_ERR_DEGENERATE || r == CPOSE_ERR_NO_CONVERGENCE, "status %d", r);
+        for (int q = 0; q < r; ++q)
+            for (int i = 0; i < 3; ++i) {
+                double pc[3], u[3], c[3], mh[3];
+                cpose_mat3_vec(P[q].R, pw + 3 * i, pc);
+                for (int k = 0; k < 3; ++k) pc[k] += P[q].t[k];
+                double dn = cpose_vec3_norm(d + 3 * i);
+                for (int k = 0; k < 3; ++k) u[k] = d[3 * i + k] / dn;
+                cpose_vec3_cross(o + 3 * i, u, mh);
+                cpose_vec3_cross(pc, u, c);
+                double e[3] = {c[0] - mh[0], c[1] - mh[1], c[2] - mh[2]};
+                double scale = cpose_vec3_norm(pc) + cpose_vec3_norm(mh) + cpose_vec3_norm(pw + 3 * i) +
+                               cpose_vec3_norm(P[q].t);
+                ck_assert_msg(cpose_vec3_norm(e) <= 1e-9 * scale, "flags %u pose %d: point %d off its line by %.3e of %.3e",
+                              flags[f], q, i, cpose_vec3_norm(e), scale);
+            }
+    }
+}
+END_TEST
+
 /* cpose_eig on an O(1) matrix with entries of 1e-300 and subnormals (fuzz_linalg, entry eig,
  * regressions/linalg/eig-tiny-entries-*): the negligible entries steered the balancing to scalings
  * of 2^+-500 and the eigenvector of lambda = pi came back with residual 0.13 |A| (linalg.h promises
@@ -393,6 +428,7 @@ int main(void)
     tcase_add_test(tc, test_p3p_huge_point);
     tcase_add_test(tc, test_gp3p_pep14_singular_status);
     tcase_add_test(tc, test_gp3p_overflowing_moment);
+    tcase_add_test(tc, test_gp3p_nearly_parallel_far_lines);
     tcase_add_test(tc, test_eig_tiny_entries);
     tcase_add_test(tc, test_eig_structured_deflation);
     suite_add_tcase(s, tc);
