@@ -3,6 +3,9 @@
  *   bench_minimal_callgrind METHOD NCALLS          run NCALLS calls (for callgrind: the per-call count
  *                                                  is (Ir(2N) - Ir(N)) / N, tools/bench/callgrind_minimal.sh)
  *   bench_minimal_callgrind METHOD NCALLS --time   median wall time per call over rounds
+ *   bench_minimal_callgrind METHOD NCALLS --dump F write the instances (per instance the doubles X, O,
+ *                                                  D, F: 4 x 9, row i = item i) to file F, for the peer
+ *                                                  counts of tools/bench/callgrind_peers.py
  * METHOD: p3p | gp3p_octic | gp3p_pep14 | gp3p_default | octic_only | pep14_only | p3p_persp
  * (p3p_persp: the central case with the points in front of a pinhole camera, z in [100, 600]).
  * (octic_only / pep14_only time the root finders alone on the quadrics of the same instances).
@@ -135,6 +138,16 @@ int main(int argc, char **argv)
     }
     make_instances(method == 0 || method == 6, method == 6);
     double check = 0.0;
+    if (argc > 4 && strcmp(argv[3], "--dump") == 0) {
+        FILE *fp = fopen(argv[4], "wb");
+        if (!fp)
+            return 1;
+        for (int i = 0; i < NINST; ++i)
+            if (fwrite(inst[i].X, sizeof(double), 9, fp) != 9 || fwrite(inst[i].O, sizeof(double), 9, fp) != 9 ||
+                fwrite(inst[i].D, sizeof(double), 9, fp) != 9 || fwrite(inst[i].F, sizeof(double), 9, fp) != 9)
+                return 1;
+        return fclose(fp) == 0 ? 0 : 1;
+    }
     if (argc > 3 && strcmp(argv[3], "--time") == 0) {
         /* rounds of NINST calls; per-call time of each round; median over rounds */
         long rounds = ncalls / NINST;

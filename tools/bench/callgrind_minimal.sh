@@ -26,4 +26,4 @@ for m in $METHODS; do
     ns=$("$BIN" "$m" 100000 --time | sed -n 's/.*median \([0-9.]*\) ns.*/\1/p')
     printf "%-14s %14d %14s\n" "$m" "$per" "$ns"
 done
-echo "PoseLib (issue 9, gcc 12 -O3, same method): gp3p 11315, p3p (Ding) 1525 instructions per call"
+echo "PoseLib (issue 9, gcc 12 -O3, same method): gp3p 11315, p3p (Ding) 1525 instructions per call; on these instances: tools/bench/callgrind_peers.py"

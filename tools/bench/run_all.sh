@@ -47,6 +47,7 @@ step gp3p_c_octic    "$BUILD/bench_gp3p" --method octic
 step octic           "$PY" tools/bench/bench_octic.py --trials "$T" --json "$OUT/octic.json"
 step p3p             "$PY" tools/bench/bench_p3p.py --trials "$T" --json "$OUT/p3p.json"
 step callgrind       tools/bench/callgrind_minimal.sh "$BUILD" 1000
+step callgrind_peers "$PY" tools/bench/callgrind_peers.py "$BUILD" 1000
 step homography      "$PY" tools/bench/bench_homography.py --trials "$T" --c-trials "$TH" --build "$BUILD" --json "$OUT/homography.json"
 step relpose         "$PY" tools/bench/bench_relpose.py --trials "$TR" --json "$OUT/relpose.json"
 step relpose_c       "$BUILD/bench_relpose" --trials 51 --json "$OUT/relpose_c.json"
