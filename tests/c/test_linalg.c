@@ -849,12 +849,6 @@ END_TEST
  * without LAPACK: the power sums sum_j lambda_j^k = tr(B^k), B = A / max|a_ij|, k = 1..4, which any
  * eigenvalue set exact for B + E, ||E|| ~ n eps ||B||_F, meets to ~k n eps ||B||_F^k, defective
  * eigenvalues included. The dgeev comparison is in test_linalg_lapacke.c. */
-static const char *const fuzz18_pattern[16] = {
-    ".....x..........", "...........x...x", "txxxxxxx........", "......xx........",
-    "...........x....", "............xxxx", "xxxx........xxxx", "xx..............",
-    "................", ".......xx.......", ".......x........", "................",
-    "...........xx...", "...........x.x..", ".....t..........", "................"};
-
 START_TEST(test_eig_structured_power_sums)
 {
     enum { N = 16 };
@@ -865,20 +859,7 @@ START_TEST(test_eig_structured_power_sums)
     static double A[N * N], V[N * N];
     double wr[N], wi[N], wr2[N], wi2[N];
     for (int t = 0, nt = tu_trials(2000); t < nt; ++t) {
-        int perm[N];
-        for (int i = 0; i < N; ++i) perm[i] = i;
-        for (int i = N - 1; i > 0; --i) {
-            int j = (int)(tu_next(&g) % (uint64_t)(i + 1)), q = perm[i];
-            perm[i] = perm[j];
-            perm[j] = q;
-        }
-        const double rep = tu_normal(&g);
-        for (int i = 0; i < N; ++i)
-            for (int j = 0; j < N; ++j) {
-                char c = fuzz18_pattern[perm[i]][perm[j]];
-                A[i * N + j] = c == 'x' ? (tu_uniform(&g) < 0.4 ? rep : tu_normal(&g))
-                             : c == 't' ? (tu_uniform(&g) < 0.5 ? 1e-3 : 1e-16) * tu_normal(&g) : 0.0;
-            }
+        tu_fuzz18_matrix(&g, 1, A);
         ck_assert_int_eq(cpose_eig(A, N, wr, wi, V), CPOSE_OK);
         ck_assert_int_eq(cpose_eig(A, N, wr2, wi2, NULL), CPOSE_OK);
         for (int k = 0; k < N; ++k) ck_assert(wr2[k] == wr[k] && wi2[k] == wi[k]);

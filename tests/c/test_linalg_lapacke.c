@@ -568,16 +568,6 @@ END_TEST
 
 /* ---- cpose_eig on the structured family of fuzz finding 18 vs dgeev ------------------------ */
 
-/* Support of the fuzz input regressions/linalg/eig-structured-1169101d: 'x' an O(1) entry, 't' a
- * small one (1e-3..1e-154 of the others), '.' zero (or a subnormal). Its eigenvalue 0 is 11-fold
- * with 4 eigenvectors (Jordan blocks); several diagonal entries of the Hessenberg form are zero and
- * the balancing isolates 9 eigenvalues and grades the rest, the setting of the deflation bug. */
-static const char *const fuzz18_pattern[16] = {
-    ".....x..........", "...........x...x", "txxxxxxx........", "......xx........",
-    "...........x....", "............xxxx", "xxxx........xxxx", "xx..............",
-    "................", ".......xx.......", ".......x........", "................",
-    "...........xx...", "...........x.x..", ".....t..........", "................"};
-
 /* sigma_min(A - (a + ib) I) through the real 2n x 2n embedding [[A - a, b], [-b, A - a]] (whose
  * singular values are those of A - lambda I, each twice): the backward error of lambda alone, also
  * for a defective eigenvalue, whose error to the exact one is ~ eps^(1/k) */
@@ -599,9 +589,7 @@ static double eig_backward_error(const double *A, int n, double a, double b)
     return s[m - 1];
 }
 
-/* Random members of the family: the pattern under a random symmetric permutation, 'x' entries
- * Gaussian or (40%) one repeated value, 't' entries of 1e-3, 1e-16 or 1e-154, '.' zero or (10%)
- * +-DBL_TRUE_MIN, the whole scaled by 10^[-3, 3]; trial 0 is the fuzz input's own pattern. The
+/* Random members of the family (tu_fuzz18_matrix; trial 0 is the fuzz input's own pattern). The
  * previous deflation test gave wrong eigenvalues (backward error up to 2e13 n eps ||A||) on 7% of
  * these, and NO_CONVERGENCE (eigenvector) on 5%. */
 START_TEST(test_eig_structured_family_vs_dgeev)
@@ -617,24 +605,7 @@ START_TEST(test_eig_structured_family_vs_dgeev)
     double wr[N], wi[N], wr2[N], wi2[N], lr[N], li[N], scale[N], rconde[N], rcondv[N], err[N], abnrm;
     lapack_int ilo, ihi;
     for (int t = 0, nt = tu_trials(1500); t < nt; ++t) {
-        int perm[N];
-        for (int i = 0; i < N; ++i) perm[i] = i;
-        for (int i = N - 1; i > 0 && t > 0; --i) {
-            int j = (int)(tu_next(&g) % (uint64_t)(i + 1)), q = perm[i];
-            perm[i] = perm[j];
-            perm[j] = q;
-        }
-        const double rep = tu_normal(&g), sc = pow(10.0, tu_range(&g, -3, 3));
-        static const double small[3] = { 1e-3, 1e-16, 1e-154 };
-        for (int i = 0; i < N; ++i)
-            for (int j = 0; j < N; ++j) {
-                char c = fuzz18_pattern[perm[i]][perm[j]];
-                double v = 0.0;
-                if (c == 'x') v = tu_uniform(&g) < 0.4 ? rep : tu_normal(&g);
-                else if (c == 't') v = small[tu_next(&g) % 3] * tu_normal(&g);
-                else if (tu_uniform(&g) < 0.1) v = tu_uniform(&g) < 0.5 ? -4.9406564584124654e-324 : 4.9406564584124654e-324;
-                A[i * N + j] = v * sc;
-            }
+        tu_fuzz18_matrix(&g, t > 0, A);
         ck_assert_int_eq(cpose_eig(A, N, wr, wi, V), CPOSE_OK);
         ck_assert_int_eq(cpose_eig(A, N, wr2, wi2, NULL), CPOSE_OK);
         for (int k = 0; k < N; ++k) ck_assert(wr2[k] == wr[k] && wi2[k] == wi[k]);

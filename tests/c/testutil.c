@@ -200,3 +200,30 @@ int tu_run_suite(Suite *s)
     srunner_free(sr);
     return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
+
+void tu_fuzz18_matrix(tu_rng *g, int permute, double A[256])
+{
+    static const char *const pattern[16] = {
+        ".....x..........", "...........x...x", "txxxxxxx........", "......xx........",
+        "...........x....", "............xxxx", "xxxx........xxxx", "xx..............",
+        "................", ".......xx.......", ".......x........", "................",
+        "...........xx...", "...........x.x..", ".....t..........", "................"};
+    static const double small[3] = { 1e-3, 1e-16, 1e-154 };
+    int perm[16];
+    for (int i = 0; i < 16; ++i) perm[i] = i;
+    for (int i = 15; i > 0 && permute; --i) {
+        int j = (int)(tu_next(g) % (uint64_t)(i + 1)), q = perm[i];
+        perm[i] = perm[j];
+        perm[j] = q;
+    }
+    const double rep = tu_normal(g), sc = pow(10.0, tu_range(g, -3, 3));
+    for (int i = 0; i < 16; ++i)
+        for (int j = 0; j < 16; ++j) {
+            char ch = pattern[perm[i]][perm[j]];
+            double v = 0.0;
+            if (ch == 'x') v = tu_uniform(g) < 0.4 ? rep : tu_normal(g);
+            else if (ch == 't') v = small[tu_next(g) % 3] * tu_normal(g);
+            else if (tu_uniform(g) < 0.1) v = tu_uniform(g) < 0.5 ? -4.9406564584124654e-324 : 4.9406564584124654e-324;
+            A[16 * i + j] = v * sc;
+        }
+}

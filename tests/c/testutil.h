@@ -43,6 +43,14 @@ void tu_worst_report(const tu_worst *w);
  * statistics stay meaningful, and the seeds of the first trials are the same as in the full run. */
 int tu_trials(int n);
 
+/* A random member of the 16x16 structured family of fuzz finding 18 (the support of
+ * tests/fuzz/regressions/linalg/eig-structured-1169101d: 'x' O(1), 't' small, '.' zero; eigenvalue 0
+ * 11-fold with 4 eigenvectors, zero diagonal entries in the Hessenberg form, balancing that isolates
+ * 9 eigenvalues): the pattern under a random symmetric permutation (none when permute = 0), 'x'
+ * entries Gaussian or (40%) one repeated value, 't' entries 1e-3, 1e-16 or 1e-154 times a Gaussian,
+ * '.' zero or (10%) +-DBL_TRUE_MIN, the whole scaled by 10^[-3, 3]. Row-major into A[256]. */
+void tu_fuzz18_matrix(tu_rng *g, int permute, double A[256]);
+
 /* Run a suite and return the process exit code (0 when all tests pass). */
 int tu_run_suite(Suite *s);
 
