@@ -60,9 +60,10 @@
  * well conditioned relative to the depths (an error bound with a measured margin of ~100, ~98 %
  * of the poses of the benchmark protocols); elsewhere the frames and the two points other than the
  * anchor are tested directly (finite, nonzero R X + t required: coordinates near DBL_MAX can
- * overflow it). Instructions per call (callgrind, tools/bench/callgrind_minimal.sh, session 3b):
- * 1,440 on the cube protocol, 1,749 perspective (session 3: 1,473 / 1,867; session 2: 1,969 / 2,521;
- * PoseLib's Ding P3P: 1,525); tools/bench/results/octic_p3p.md, "P3P, session 3" and "3b".
+ * overflow it). Instructions per call (callgrind, tools/bench/callgrind_minimal.sh): 1,453 on the
+ * cube protocol, 1,762 perspective (1,440 / 1,749 before both routes shared pencil_members;
+ * session 3: 1,473 / 1,867; session 2: 1,969 / 2,521; PoseLib's Ding P3P: 1,525);
+ * tools/bench/results/octic_p3p.md, "P3P, session 3" and "3b".
  */
 #include <float.h>
 #include <math.h>
@@ -327,6 +328,34 @@ static inline int cubic_roots(double a, double b, double c, double x[3])
  * R = B_c^T B_w (a rotation to the accuracy of the two frames), t = sc P_k - R X_k at the anchor k.
  * i1 = 1 / |P_2 - P_1| when the distances are reproduced to rounding (the world edge's), else 0
  * (computed here). b02 receives b0 and b2 (for frame_ok). */
+/* The real degenerate members D0 = w1 D1 + w2 D2 of the pencil, (w1, w2) into W: roots of the
+ * cubic k0 + k1 g + k2 g^2 + k3 g^3 in g = w2 / w1 when |k3| >= |k0| (monic, |constant| <= 1), else
+ * in 1 / g (reversed). When both end coefficients vanish (D1 and D2 already degenerate, e.g.
+ * symmetric configurations), D1, D2 and the root of the remaining linear factor are the members.
+ * Returns their number, 0 when D1 + g D2 is singular for every g (a degenerate pencil). */
+static inline int pencil_members(double k0, double k1, double k2, double k3, double W[3][2])
+{
+    const double kmax = MAXD(MAXD(fabs(k0), fabs(k1)), MAXD(fabs(k2), fabs(k3)));
+    const double tiny = 1e-13 * kmax;
+    if (!(kmax > 0.0))
+        return 0;
+    if (fabs(k0) <= tiny && fabs(k3) <= tiny) {
+        W[0][0] = 1.0, W[0][1] = 0.0;
+        W[1][0] = 0.0, W[1][1] = 1.0;
+        if (fabs(k2) >= fabs(k1))
+            W[2][0] = 1.0, W[2][1] = -k1 / k2;
+        else
+            W[2][0] = -k2 / k1, W[2][1] = 1.0;
+        return 3;
+    }
+    const int rev = fabs(k3) < fabs(k0);
+    double g[3];
+    const int nr = !rev ? cubic_roots(k2 / k3, k1 / k3, k0 / k3, g) : cubic_roots(k1 / k0, k2 / k0, k3 / k0, g);
+    for (int r = 0; r < nr; ++r)
+        W[r][0] = rev ? g[r] : 1.0, W[r][1] = rev ? 1.0 : g[r];
+    return nr;
+}
+
 static void frame_pose(const double lam[3], double f[3][3], double bw[3][3], int lg, double i1, double sc,
                        const double Xk[3], int ka, double R[9], double t[3], double b02[6])
 {
@@ -624,33 +653,11 @@ static int p3p_core(const double points_world[9], const double bearings[9], cpos
     const double k1 = 2.0 * s[0] * s[2] * e3 - w[0] * s[2] * s21 - w[2] * s[0] * (s[0] + 2.0 * s[1]);
     const double k2 = 2.0 * s[1] * s[2] * e3 - w[1] * s[2] * (s[2] - s[0]) - w[2] * s[1] * (s[1] + 2.0 * s[0]);
 
-    /* real degenerate members D0 = w1 D1 + w2 D2: roots of the cubic in g = w2 / w1 when
-     * |k3| >= |k0| (monic, |constant| <= 1), else in 1 / g (reversed). When both end coefficients
-     * vanish (D1 and D2 already degenerate, e.g. symmetric configurations), D1, D2 and the root of
-     * the remaining linear factor are the members. */
-    double W[4][2] = {{0.0, 0.0}};
-    int ng = 0;
-    {
-        const double kmax = MAXD(MAXD(fabs(k0), fabs(k1)), MAXD(fabs(k2), fabs(k3)));
-        const double tiny = 1e-13 * kmax;
-        if (!(kmax > 0.0))
-            return 0; /* D1 + g D2 singular for every g: the pencil is degenerate */
-        if (fabs(k0) <= tiny && fabs(k3) <= tiny) {
-            W[0][0] = 1.0, W[0][1] = 0.0;
-            W[1][0] = 0.0, W[1][1] = 1.0;
-            if (fabs(k2) >= fabs(k1))
-                W[2][0] = 1.0, W[2][1] = -k1 / k2;
-            else
-                W[2][0] = -k2 / k1, W[2][1] = 1.0;
-            ng = 3;
-        } else {
-            const int rev = fabs(k3) < fabs(k0);
-            double g[3];
-            const int nr = !rev ? cubic_roots(k2 / k3, k1 / k3, k0 / k3, g) : cubic_roots(k1 / k0, k2 / k0, k3 / k0, g);
-            for (int r = 0; r < nr; ++r, ++ng)
-                W[ng][0] = rev ? g[r] : 1.0, W[ng][1] = rev ? 1.0 : g[r];
-        }
-    }
+    /* the real degenerate members D0 = w1 D1 + w2 D2 */
+    double W[3][2];
+    const int ng = pencil_members(k0, k1, k2, k3, W);
+    if (ng == 0)
+        return 0; /* D1 + g D2 singular for every g: the pencil is degenerate */
     /* the best-conditioned indefinite member: largest -s1 s2 / |D0|_F^2 */
     double D[6] = {0}, best_q = 0.0, best_w1 = 1.0, best_w2 = 0.0;
     if (ng == 1) {
@@ -1190,33 +1197,13 @@ static int p3p_fast(const double X[9], const double bearings[9], cpose_pose pose
     const double k0 = S0 * (S2 * w0 - S0 * w2);
     const double k1 = 2.0 * S0 * S2 * e3 - w0 * S2 * s21 - w2 * S0 * (S0 + 2.0 * S1);
     const double k2 = 2.0 * S1 * S2 * e3 - w1 * S2 * (S2 - S0) - w2 * S1 * (S1 + 2.0 * S0);
-    double W[3][2], bw1 = 1.0, bw2 = 0.0;
-    int ng = 1;
-    {
-        const double kmax = MAXD(MAXD(fabs(k0), fabs(k1)), MAXD(fabs(k2), fabs(k3)));
-        const double tiny = 1e-13 * kmax;
-        if (!(kmax > 0.0))
-            return 0;
-        if (fabs(k0) <= tiny && fabs(k3) <= tiny) {
-            W[0][0] = 1.0, W[0][1] = 0.0;
-            W[1][0] = 0.0, W[1][1] = 1.0;
-            if (fabs(k2) >= fabs(k1))
-                W[2][0] = 1.0, W[2][1] = -k1 / k2;
-            else
-                W[2][0] = -k2 / k1, W[2][1] = 1.0;
-            ng = 3;
-        } else {
-            const int rev = fabs(k3) < fabs(k0);
-            double g[3];
-            const int nr = !rev ? cubic_roots(k2 / k3, k1 / k3, k0 / k3, g) : cubic_roots(k1 / k0, k2 / k0, k3 / k0, g);
-            if (nr == 1)
-                bw1 = rev ? g[0] : 1.0, bw2 = rev ? 1.0 : g[0];
-            else
-                for (int r = 0; r < 3; ++r)
-                    W[r][0] = rev ? g[r] : 1.0, W[r][1] = rev ? 1.0 : g[r];
-            ng = nr;
-        }
-    }
+    double W[3][2];
+    const int ng = pencil_members(k0, k1, k2, k3, W);
+    if (ng == 0)
+        return 0;
+    double bw1 = 1.0, bw2 = 0.0;
+    if (ng == 1)
+        bw1 = W[0][0], bw2 = W[0][1];
     /* the best-conditioned indefinite member (p3p_core), then D0 = w1 D1 + w2 D2 once */
     if (ng > 1) {
         double best_q = 0.0;
