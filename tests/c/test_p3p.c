@@ -58,6 +58,23 @@ static double alignment(const cpose_pose *p, const double X[9], const double F[9
     return worst;
 }
 
+/* Every returned pose: points on their bearings and in front (1e-9 rad), R orthonormal to 1e-14
+ * with det R > 0; the worst values go to wa and wr. */
+static void check_pose(const cpose_pose *p, const double X[9], const double F[9], tu_worst *wa, tu_worst *wr,
+                       int k, int i)
+{
+    double a = alignment(p, X, F);
+    tu_worst_update(wa, a);
+    ck_assert_msg(a < 1e-9, "instance %d pose %d misaligned by %.3e", k, i, a);
+    double RtR[9], orth = 0.0;
+    cpose_mat3_mul_tn(p->R, p->R, RtR);
+    for (int e = 0; e < 9; ++e)
+        orth = fmax(orth, fabs(RtR[e] - (e % 4 == 0)));
+    tu_worst_update(wr, orth);
+    ck_assert(orth < 1e-14);
+    ck_assert(cpose_mat3_det(p->R) > 0.0);
+}
+
 /* smallest pose distance to (R, t): rotation angle and relative translation error */
 static double best_match(const cpose_pose *poses, int n, const double R[9], const double t[3], double scale,
                          double *terr)
@@ -94,18 +111,8 @@ START_TEST(test_random_ground_truth)
         ck_assert_int_le(n, 4);
         hist[n]++;
         total += n;
-        for (int i = 0; i < n; ++i) {
-            double a = alignment(&poses[i], X, F);
-            tu_worst_update(&wa, a);
-            ck_assert_msg(a < 1e-9, "instance %d pose %d misaligned by %.3e", k, i, a);
-            double RtR[9], orth = 0.0;
-            cpose_mat3_mul_tn(poses[i].R, poses[i].R, RtR);
-            for (int e = 0; e < 9; ++e)
-                orth = fmax(orth, fabs(RtR[e] - (e % 4 == 0)));
-            tu_worst_update(&wr, orth);
-            ck_assert(orth < 1e-14);
-            ck_assert(cpose_mat3_det(poses[i].R) > 0.0);
-        }
+        for (int i = 0; i < n; ++i)
+            check_pose(&poses[i], X, F, &wa, &wr, k, i);
         double te;
         rerr[k] = best_match(poses, n, R, t, 250.0, &te);
         if (!(rerr[k] < 1e-6))
@@ -149,18 +156,8 @@ START_TEST(test_random_perspective)
         ck_assert_int_ge(n, 0);
         ck_assert_int_le(n, 4);
         total += n;
-        for (int i = 0; i < n; ++i) {
-            double a = alignment(&poses[i], X, F);
-            tu_worst_update(&wa, a);
-            ck_assert_msg(a < 1e-9, "instance %d pose %d misaligned by %.3e", k, i, a);
-            double RtR[9], orth = 0.0;
-            cpose_mat3_mul_tn(poses[i].R, poses[i].R, RtR);
-            for (int e = 0; e < 9; ++e)
-                orth = fmax(orth, fabs(RtR[e] - (e % 4 == 0)));
-            tu_worst_update(&wr, orth);
-            ck_assert(orth < 1e-14);
-            ck_assert(cpose_mat3_det(poses[i].R) > 0.0);
-        }
+        for (int i = 0; i < n; ++i)
+            check_pose(&poses[i], X, F, &wa, &wr, k, i);
         rerr[k] = best_match(poses, n, R, t, 250.0, NULL);
         if (!(rerr[k] < 1e-6))
             miss++;
