@@ -209,8 +209,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (data_extreme(n)) return 0;
         check_result(&res, r, n);
         if (ip) {
-            double Ei[9], tn = fz_norm3(ip->t), tu[3];
-            for (int k = 0; k < 3; ++k) tu[k] = ip->t[k] / tn;
+            /* t scaled by its largest component first (exact): normalising a subnormal t directly
+             * gave |tu| = 0.87 (sqrt(3) DBL_TRUE_MIN rounds to 2 DBL_TRUE_MIN) and a start eta 0.75x
+             * too small (a false 'eta increased', CI fuzz run of round 3) */
+            double Ei[9], tu[3], tm = fz_maxabs(ip->t, 3);
+            for (int k = 0; k < 3; ++k) tu[k] = ip->t[k] / tm;
+            const double tn = fz_norm3(tu);
+            for (int k = 0; k < 3; ++k) tu[k] /= tn;
             skew_mul(tu, ip->R, Ei);
             double sc, e0 = eta_of(Ei, n, &sc);
             FZ_REQUIRE(res.cost <= e0 * (1 + 1e-9) + 1e-12 * sc, "eta increased: %.17g > start %.17g", res.cost, e0);
