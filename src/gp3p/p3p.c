@@ -73,6 +73,8 @@
 
 #include <cpose/gp3p.h>
 
+#include "gp3p_internal.h"
+
 /* A vertex far from the other two (shortest edge q much shorter than the others): edges a < b join
  * it (v) to the near vertices i (edge a) and j (edge b); ds = s_a - s_b computed from the world
  * edges, scale a bound on |ds| (|e_q| (|e_a| + |e_b|)). */
@@ -959,29 +961,10 @@ candidates:
     return count;
 }
 
-/* Pairs of doubles for the fast route's pose: GCC/Clang vector extensions where available (baseline
- * SSE2 packed arithmetic, the same IEEE operations lane by lane), else a struct with the same
- * element-wise semantics (CPOSE_P3P_SCALAR forces it, for testing): results are bitwise identical. */
-#if defined(__GNUC__) && !defined(CPOSE_P3P_SCALAR)
-typedef double p3v __attribute__((vector_size(16)));
-static inline p3v v_make(double a, double b) { p3v r = {a, b}; return r; }
-static inline p3v v_add(p3v a, p3v b) { return a + b; }
-static inline p3v v_sub(p3v a, p3v b) { return a - b; }
-static inline p3v v_mul(p3v a, p3v b) { return a * b; }
-static inline double v_lo(p3v a) { return a[0]; }
-static inline double v_hi(p3v a) { return a[1]; }
-#else
-typedef struct {
-    double e[2];
-} p3v;
-static inline p3v v_make(double a, double b) { p3v r; r.e[0] = a, r.e[1] = b; return r; }
-static inline p3v v_add(p3v a, p3v b) { return v_make(a.e[0] + b.e[0], a.e[1] + b.e[1]); }
-static inline p3v v_sub(p3v a, p3v b) { return v_make(a.e[0] - b.e[0], a.e[1] - b.e[1]); }
-static inline p3v v_mul(p3v a, p3v b) { return v_make(a.e[0] * b.e[0], a.e[1] * b.e[1]); }
-static inline double v_lo(p3v a) { return a.e[0]; }
-static inline double v_hi(p3v a) { return a.e[1]; }
-#endif
-static inline p3v v_splat(double a) { return v_make(a, a); }
+/* Pairs of doubles for the fast route's pose: the two-lane type of gp3p_internal.h (GCC/Clang vector
+ * extension, baseline SSE2, or a struct with the same element-wise IEEE operations under
+ * -DCPOSE__GP3P_NO_VEC): results are bitwise identical either way. */
+CPOSE__GP3P_INLINE cpose__v2 v_splat(double a) { return cpose__v2_set(a, a); }
 
 /* refine_depths for the fast route, inlined with the data in registers (2 d_ij and the tolerances
  * formed once per call by the caller): the same iteration, stopped at 4e-16 relative from the first
@@ -1247,9 +1230,9 @@ static int p3p_fast(const double X[9], const double bearings[9], cpose_pose pose
     /* candidates: Gauss-Newton, then the pose on the frames of vertex 1 (p3p_core's normal loop) */
     double found[4][3];
     int wok = -1;
-    const p3v sw00 = v_splat(w00), sw01 = v_splat(w01), sw02 = v_splat(w02), sw10 = v_splat(w10), sw11 = v_splat(w11);
-    const p3v sw12 = v_splat(w12), sw20 = v_splat(w20), sw21 = v_splat(w21), sw22 = v_splat(w22);
-    const p3v sxo0 = v_splat(xo0), sxo1 = v_splat(xo1), sxo2 = v_splat(xo2);
+    const cpose__v2 sw00 = v_splat(w00), sw01 = v_splat(w01), sw02 = v_splat(w02), sw10 = v_splat(w10), sw11 = v_splat(w11);
+    const cpose__v2 sw12 = v_splat(w12), sw20 = v_splat(w20), sw21 = v_splat(w21), sw22 = v_splat(w22);
+    const cpose__v2 sxo0 = v_splat(xo0), sxo1 = v_splat(xo1), sxo2 = v_splat(xo2);
     /* refine_fast's constants: 2 d_ij, the tolerance 4e-16 s and the step bound tq (see refine_fast) */
     const gn_consts gc = {dd[0], dd[1], dd[2], 2.0 * dd[0], 2.0 * dd[1], 2.0 * dd[2], S0, S1, S2,
                           4e-16 * S0, 4e-16 * S1, 4e-16 * S2, 1.25e-17 * MIND(S0, MIND(S1, S2))};
@@ -1279,17 +1262,17 @@ static int p3p_fast(const double X[9], const double bearings[9], cpose_pose pose
         const double b0x = cx * i1, b0y = cy * i1, b0z = cz * i1;
         const double b2x = ncx * i3, b2y = ncy * i3, b2z = ncz * i3;
         const double b1x = b2y * b0z - b2z * b0y, b1y = b2z * b0x - b2x * b0z, b1z = b2x * b0y - b2y * b0x;
-        const p3v b0 = v_make(b0x, b0y), b1 = v_make(b1x, b1y), b2 = v_make(b2x, b2y), po = v_make(pox, poy);
+        const cpose__v2 b0 = cpose__v2_set(b0x, b0y), b1 = cpose__v2_set(b1x, b1y), b2 = cpose__v2_set(b2x, b2y), po = cpose__v2_set(pox, poy);
         /* R = B_c^T B_w by columns: rows 1-2 of column q as a pair, row 3 scalar; t = P_1 - R X_1 */
-        const p3v r0 = v_add(v_add(v_mul(b0, sw00), v_mul(b1, sw10)), v_mul(b2, sw20));
-        const p3v r1 = v_add(v_add(v_mul(b0, sw01), v_mul(b1, sw11)), v_mul(b2, sw21));
-        const p3v r2 = v_add(v_add(v_mul(b0, sw02), v_mul(b1, sw12)), v_mul(b2, sw22));
+        const cpose__v2 r0 = cpose__v2_add(cpose__v2_add(cpose__v2_mul(b0, sw00), cpose__v2_mul(b1, sw10)), cpose__v2_mul(b2, sw20));
+        const cpose__v2 r1 = cpose__v2_add(cpose__v2_add(cpose__v2_mul(b0, sw01), cpose__v2_mul(b1, sw11)), cpose__v2_mul(b2, sw21));
+        const cpose__v2 r2 = cpose__v2_add(cpose__v2_add(cpose__v2_mul(b0, sw02), cpose__v2_mul(b1, sw12)), cpose__v2_mul(b2, sw22));
         const double R6 = b0z * w00 + b1z * w10 + b2z * w20, R7 = b0z * w01 + b1z * w11 + b2z * w21;
         const double R8 = b0z * w02 + b1z * w12 + b2z * w22;
-        const p3v txy = v_sub(po, v_add(v_add(v_mul(r0, sxo0), v_mul(r1, sxo1)), v_mul(r2, sxo2)));
-        const double t0 = v_lo(txy), t1 = v_hi(txy), t2 = poz - (R6 * xo0 + R7 * xo1 + R8 * xo2);
+        const cpose__v2 txy = cpose__v2_sub(po, cpose__v2_add(cpose__v2_add(cpose__v2_mul(r0, sxo0), cpose__v2_mul(r1, sxo1)), cpose__v2_mul(r2, sxo2)));
+        const double t0 = cpose__v2_lo(txy), t1 = cpose__v2_hi(txy), t2 = poz - (R6 * xo0 + R7 * xo1 + R8 * xo2);
         double *R = poses[count].R, *t = poses[count].t;
-        R[0] = v_lo(r0), R[1] = v_lo(r1), R[2] = v_lo(r2), R[3] = v_hi(r0), R[4] = v_hi(r1), R[5] = v_hi(r2);
+        R[0] = cpose__v2_lo(r0), R[1] = cpose__v2_lo(r1), R[2] = cpose__v2_lo(r2), R[3] = cpose__v2_hi(r0), R[4] = cpose__v2_hi(r1), R[5] = cpose__v2_hi(r2);
         R[6] = R6, R[7] = R7, R[8] = R8;
         t[0] = t0, t[1] = t1, t[2] = t2;
         /* Validation: proved by p3p_core's bound (with |t| bounded as above, l_max / |E23| <= 1e4) when
