@@ -13,6 +13,10 @@
 #   FUZZ_JOBS=N         runs in parallel (default 1)
 #   FUZZ_EXTRA="..."    extra libFuzzer flags
 #   FZ_SKIP_EXTREME=1, FZ_ALLOW_STATUS=-8,..  passed to the harnesses (see fuzz_common.h)
+#   FUZZ_CORE_CMP=0     compile the core without comparison tracing (-fno-sanitize-coverage=trace-cmp):
+#                       edge coverage, ASan and UBSan stay; the harnesses keep it. In the dense
+#                       kernels (eig, PEP14) the tracing of loop-bound compares was ~70 % of the time
+#                       and guides nothing (the data are doubles), so long campaigns use this.
 # The corpus of every run is kept in $FUZZ_OUT/corpus/<run> and grows across invocations; crashes
 # go to $FUZZ_OUT/artifacts/<run>-crash-*. Per-harness runs first replay tests/fuzz/regressions/<harness>/*
 # (recorded findings: a selector byte + the payload; replay one by hand with
@@ -46,6 +50,14 @@ CFLAGS=(-std=c99 -g -O1 -Wall -Wextra -Wpedantic -Werror -fno-omit-frame-pointer
 # The core is compiled once (instrumented for coverage and the sanitizers) into objects, each
 # rebuilt only when its source or a header is newer; the harnesses link against them.
 mkdir -p "$OUT/obj"
+CORE_COV=(-fsanitize=fuzzer-no-link)
+[ "${FUZZ_CORE_CMP:-1}" = 0 ] && CORE_COV+=(-fno-sanitize-coverage=trace-cmp)
+# Objects built with other flags are rebuilt.
+flagstamp="$OUT/obj/flags"
+if [ "$(cat "$flagstamp" 2>/dev/null)" != "$CC ${CFLAGS[*]} ${CORE_COV[*]}" ]; then
+  rm -f "$OUT"/obj/*.o
+  echo "$CC ${CFLAGS[*]} ${CORE_COV[*]}" >"$flagstamp"
+fi
 newest_hdr=$(find "$ROOT/include" "$ROOT/src" -name '*.h' -printf '%T@ %p\n' 2>/dev/null | sort -n | tail -1 | cut -d' ' -f2)
 OBJS=()
 tocompile=()
@@ -63,7 +75,7 @@ if [ ${#tocompile[@]} -gt 0 ]; then
   printf '%s\n' "${tocompile[@]}" | xargs -P "$JOBS" -I{} sh -c '
     f="$1"; shift; root="$1"; shift; out="$1"; shift
     rel="${f#"$root"/src/}"; o="$out/obj/$(echo "$rel" | sed "s|/|__|g").o"
-    "$@" -fsanitize=fuzzer-no-link -c "$f" -o "$o" 2>"$o.log" || { echo "run_fuzz: $rel does not compile:"; head -5 "$o.log"; rm -f "$o"; exit 1; }' _ {} "$ROOT" "$OUT" "$CC" "${CFLAGS[@]}" \
+    "$@" -c "$f" -o "$o" 2>"$o.log" || { echo "run_fuzz: $rel does not compile:"; head -5 "$o.log"; rm -f "$o"; exit 1; }' _ {} "$ROOT" "$OUT" "$CC" "${CFLAGS[@]}" "${CORE_COV[@]}" \
     || build_rc=2
 fi
 # An archive, so that a harness pulls in only the objects it needs (a module that does not build
