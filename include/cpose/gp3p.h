@@ -15,8 +15,9 @@
  * Lines are Plücker (d, m) with m = x × d for any point x on the line (camera frame).
  * A returned pose maps world to camera: p_cam = R p_world + t.
  * Return: number of poses written (0..8, 0..4 for P3P), or a negative cpose_status:
- *   CPOSE_ERR_INVALID_ARG  NULL pointer or unknown flag bits
- *   CPOSE_ERR_NONFINITE    NaN/Inf anywhere in the input
+ *   CPOSE_ERR_INVALID_ARG  NULL pointer, unknown flag bits or both method flags (checked before
+ *                          the data)
+ *   CPOSE_ERR_NONFINITE    NaN/Inf anywhere in the input (whatever else is wrong with the data)
  *   CPOSE_ERR_DEGENERATE   coincident or collinear points, zero directions, all three directions
  *                          parallel (a free translation along them; two parallel rays of a generalized
  *                          camera are an ordinary, solved case),

@@ -1068,7 +1068,9 @@ int cpose_gp3p_rays(const double points_world[9], const double ray_origins[9], c
                     unsigned flags, cpose_pose poses[8])
 {
     const unsigned known = CPOSE_FRONT_ONLY | CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC | CPOSE_GP3P_POLISH;
-    if (flags & ~known) return CPOSE_ERR_INVALID_ARG;
+    /* invalid flags first, whatever the data (two method flags at once included) */
+    if ((flags & ~known) || (flags & (CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC)) == (CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC))
+        return CPOSE_ERR_INVALID_ARG;
     /* the public polish flag is the internal "polish every pose" option */
     if (flags & CPOSE_GP3P_POLISH) flags = (flags & ~(unsigned)CPOSE_GP3P_POLISH) | CPOSE__GP3P_ALWAYS_POLISH;
     if (!points_world || !ray_origins || !ray_dirs || !poses) return CPOSE_ERR_INVALID_ARG;
@@ -1079,7 +1081,6 @@ int cpose_gp3p_rays(const double points_world[9], const double ray_origins[9], c
      * product with it (o_x d_z, o_x d_y: Inf or NaN even where d_z = 0), so this also checks the origins */
     if (!gp3p_finite(m, 9)) return CPOSE_ERR_NONFINITE;
     /* the flags are a valid subset of cpose__gp3p_ex's options and every input was checked */
-    if ((flags & CPOSE_GP3P_PEP14) && (flags & CPOSE_GP3P_OCTIC)) return CPOSE_ERR_INVALID_ARG;
     return gp3p_dispatch(points_world, ray_dirs, m, ray_origins, flags, poses);
 }
 

@@ -1303,6 +1303,12 @@ int cpose_p3p(const double points_world[9], const double bearings[9], cpose_pose
 {
     if (!points_world || !bearings || !poses)
         return CPOSE_ERR_INVALID_ARG;
-    const int n = p3p_fast(points_world, bearings, poses);
-    return n != P3P_DECLINE ? n : p3p_core(points_world, bearings, poses, 1);
+    int n = p3p_fast(points_world, bearings, poses);
+    if (n == P3P_DECLINE) n = p3p_core(points_world, bearings, poses, 1);
+    /* The routes test finiteness where the data are used (no pass of their own): a NaN can meet a
+     * degeneracy test first (a zero or parallel bearing before a NaN point). Any failure with a
+     * non-finite input is reported as such, off the success path. */
+    if (n < 0 && n != CPOSE_ERR_NONFINITE && (!all_finite(points_world, 9) || !all_finite(bearings, 9)))
+        n = CPOSE_ERR_NONFINITE;
+    return n;
 }

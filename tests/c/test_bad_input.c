@@ -930,6 +930,30 @@ START_TEST(test_bad_input_table)
     printf("%d violation(s) of the bad-input contract\n", bad);
     fflush(stdout);
     ck_assert_int_eq(bad, 0);
+    /* The README links the committed table: under ctest (CPOSE_SOURCE_DIR set) it must be this
+     * output, so a change of a status cannot leave it stale. */
+    const char *srcdir = getenv("CPOSE_SOURCE_DIR");
+    if (srcdir && *srcdir) {
+        char fname[4096];
+        snprintf(fname, sizeof fname, "%s/tools/bench/bad_input_table.md", srcdir);
+        FILE *committed = fopen(fname, "rb"), *now = tmpfile();
+        ck_assert_msg(committed != NULL, "cannot read %s", fname);
+        ck_assert(now != NULL);
+        fprintf(now, "<!-- produced by tests/c/test_bad_input.c: CPOSE_BAD_INPUT_TABLE=<this file> build/tests/test_bad_input -->\n");
+        print_table(now);
+        rewind(now);
+        long line = 1;
+        int a, b, same = 1;
+        do {
+            a = fgetc(committed), b = fgetc(now);
+            if (a != b) { same = 0; break; }
+            if (a == '\n') ++line;
+        } while (a != EOF);
+        fclose(committed);
+        fclose(now);
+        ck_assert_msg(same, "%s is stale from line %ld: regenerate it with CPOSE_BAD_INPUT_TABLE=%s build/tests/test_bad_input",
+                      fname, line, fname);
+    }
 }
 END_TEST
 

@@ -1172,6 +1172,14 @@ START_TEST(test_degenerate_inputs)
         ck_assert_double_le(best_error(&I, P, n), 1e-9);
     }
     ck_assert_int_eq(cpose_gp3p_rays(I.pw, NULL, I.d, 0u, P), CPOSE_ERR_INVALID_ARG);
+    /* invalid flags are reported before anything about the data: NaN, zero directions */
+    memcpy(a, I.pw, sizeof a); a[1] = NAN;
+    memcpy(b, I.d, sizeof b); b[3] = b[4] = b[5] = 0.0;
+    ck_assert_int_eq(cpose_gp3p_rays(a, I.x, I.d, CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC, P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_rays(I.pw, I.x, b, CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC | CPOSE_FRONT_ONLY, P),
+                     CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_rays(a, I.x, b, 64u, P), CPOSE_ERR_INVALID_ARG);
+    ck_assert_int_eq(cpose_gp3p_rays(NULL, I.x, b, CPOSE_GP3P_PEP14 | CPOSE_GP3P_OCTIC, P), CPOSE_ERR_INVALID_ARG);
     /* non-finite */
     memcpy(a, I.pw, sizeof a); a[4] = NAN;
     ck_assert_int_eq(cpose_gp3p(a, I.d, I.m, P), CPOSE_ERR_NONFINITE);

@@ -458,6 +458,24 @@ START_TEST(test_status)
     for (int c = 0; c < 3; ++c)
         Xb[3 + c] = X[3 + c], Xb[6 + c] = 0.25 * X[c] + 0.75 * X[3 + c];
     ck_assert_int_eq(cpose_p3p(Xb, F, poses), CPOSE_ERR_DEGENERATE);
+    /* precedence: a NaN/Inf is reported as NONFINITE also when a degeneracy is met first (a zero or
+     * parallel bearing before a NaN point, coincident points before a NaN bearing) */
+    for (int e = 0; e < 9; ++e) {
+        memcpy(Fb, F, sizeof Fb);
+        Fb[0] = Fb[1] = Fb[2] = 0.0; /* zero first bearing */
+        memcpy(Xb, X, sizeof Xb);
+        Xb[e] = NAN;
+        ck_assert_int_eq(cpose_p3p(Xb, Fb, poses), CPOSE_ERR_NONFINITE);
+        for (int c = 0; c < 3; ++c)
+            Fb[c] = F[c], Fb[6 + c] = 2.5 * F[c]; /* parallel bearings 1 and 3 */
+        ck_assert_int_eq(cpose_p3p(Xb, Fb, poses), CPOSE_ERR_NONFINITE);
+        memcpy(Xb, X, sizeof Xb);
+        for (int c = 0; c < 3; ++c)
+            Xb[3 + c] = X[c]; /* coincident points 1 and 2 */
+        memcpy(Fb, F, sizeof Fb);
+        Fb[e] = e % 2 ? INFINITY : NAN;
+        ck_assert_int_eq(cpose_p3p(Xb, Fb, poses), CPOSE_ERR_NONFINITE);
+    }
     /* a huge finite scene whose squared distances overflow is rejected, not answered with garbage */
     for (int e = 0; e < 9; ++e)
         Xb[e] = X[e] * 1e200;

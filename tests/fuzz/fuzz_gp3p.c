@@ -161,7 +161,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fz_check_ret(r, 0, 4, documented);
         if (null_arg && null_arg <= 3) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL gave %d", r); return 0; }
         int fin = fz_finite(I.pw, 9) && fz_finite(I.d, 9);
-        if (!fin) { fz_nonfinite_ret(r); return 0; }
+        /* NaN/Inf anywhere: NONFINITE, whatever degeneracy the data have besides */
+        if (!fin) { FZ_REQUIRE(r == CPOSE_ERR_NONFINITE, "non-finite input gave %d", r); return 0; }
         if (r == CPOSE_ERR_NONFINITE) FZ_REQUIRE(is_extreme_input(&I), "finite input gave NONFINITE");
         if (r <= 0) return 0;
         fz_ok_count[sel]++;
@@ -221,10 +222,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fz_check_ret(r, 0, 8, (sel != 7 && (flags & CPOSE_GP3P_PEP14)) ? documented_pep14 : documented);
     if (null_arg) { FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "NULL argument %d gave %d", null_arg, r); return 0; }
     int fin = fz_finite(I.pw, 9) && fz_finite(I.d, 9) && (sel == 0 ? fz_finite(I.m, 9) : fz_finite(I.o, 9));
-    if (sel == 7) { /* bad flags must fail; INVALID_ARG is documented, another error (the data are bad
-                     * too and were checked first) is counted as a precedence deviation */
-        FZ_REQUIRE(r < 0, "invalid flags 0x%x gave success (%d)", flags, r);
-        if (r != CPOSE_ERR_INVALID_ARG) fz_nonfinite_other[sel]++;
+    if (sel == 7) { /* bad flags are checked before the data: INVALID_ARG whatever the data */
+        FZ_REQUIRE(r == CPOSE_ERR_INVALID_ARG, "invalid flags 0x%x gave %d", flags, r);
         return 0;
     }
     if (!fin) { fz_nonfinite_ret(r); return 0; }
