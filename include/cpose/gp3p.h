@@ -21,7 +21,10 @@
  *   CPOSE_ERR_DEGENERATE   coincident or collinear points, zero directions, all three directions
  *                          parallel (a free translation along them; two parallel rays of a generalized
  *                          camera are an ordinary, solved case),
- *                          lines that do not satisfy d·m = 0 to rounding
+ *                          lines that are not Plücker lines: |d·m| > 1e-6 |d| max(|m|, s) (s: the
+ *                          spread of the points). Below that (float32 data, say) the moment is
+ *                          projected onto d⊥ and the poses satisfy the projected lines, so the
+ *                          incidence with the caller's m is off by at most that parallel part.
  *   CPOSE_ERR_NO_CONVERGENCE the eigenvalue iteration of the CPOSE_GP3P_PEP14 route did not converge
  *                          (seen only on inputs whose entries span hundreds of orders of magnitude)
  * Every returned pose satisfies the three incidences to a tolerance relative to the data scale.
