@@ -973,8 +973,12 @@ static int gp3p_solve(const double pw[9], const double dirs[9], const double mom
     double sol[GP3P_MAX_SOL][3];
     int ns = finder((const double(*)[10])k, sol, GP3P_MAX_SOL);
     /* A singular C0 (or elimination matrix) means the three quadrics have no isolated intersection
-     * for these data: the geometry is degenerate, whatever kernel noticed it first. */
-    if (ns == CPOSE_ERR_SINGULAR) return CPOSE_ERR_DEGENERATE;
+     * for these data: the geometry is degenerate, whatever kernel noticed it first. The inputs are
+     * finite (checked on entry), so a non-finite quadric coefficient is an overflow of the scene's
+     * own range (fuzz finding 20: points at 1e52 with subnormal coordinates and directions spanning
+     * 1e39..1e-317, where the homography space's products overflow): DEGENERATE as well, the status
+     * the default route gives there, not NONFINITE, which is reserved for NaN/Inf input. */
+    if (ns == CPOSE_ERR_SINGULAR || ns == CPOSE_ERR_NONFINITE) return CPOSE_ERR_DEGENERATE;
     if (ns < 0) return ns;
 
     const double plane[4] = { f.n[0], f.n[1], f.n[2], 1.0 };

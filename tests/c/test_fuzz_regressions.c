@@ -311,6 +311,30 @@ START_TEST(test_gp3p_nearly_parallel_far_lines)
 }
 END_TEST
 
+/* Finite data spanning 1e52 .. 1e-317 (fuzz_gp3p, entry gp3p_rays_front_pep14, finding 20,
+ * regressions/gp3p/gp3p_rays_front_pep14-overflow-c29a): the PEP14 route's quadric coefficients
+ * overflowed and its root finder's NONFINITE was returned, a status gp3p.h reserves for NaN/Inf input
+ * (the default route said DEGENERATE). Every route must give DEGENERATE here (or valid poses). */
+START_TEST(test_gp3p_pep14_overflowing_quadrics)
+{
+    const double pw[9] = {-1.8545827788744365e+52, -4.3180364477554958e+42, 1.0657470908001945e-255,
+                          -4.3180364477547035e+42, -7.9899634193690931e+38, -4.3180343915734909e+42,
+                          1.4790258265824722e-316, 4.9272298362694002e-287, 3.9050514917946107e-88};
+    const double d[9] = {-1.2216096266483397e-308, 4.6259288482643666e-312, 2.0013595281862742,
+                         0.568603515625, -1.2216096266483397e-308, 1.1842377851556779e-309,
+                         3.8720648027934668e-309, -5.2376795692486984e+39, 7.0586071876918043e-317};
+    const double o[9] = {3.4766799192933853e-310, 2.0069293625751226e-308, 2.0069293625751226e-308,
+                         2.0069293625750752e-308, 2.0559671374956353e-308, -77, -77, -77, -77};
+    static const unsigned flags[] = {0u, CPOSE_FRONT_ONLY, CPOSE_GP3P_PEP14, CPOSE_GP3P_PEP14 | CPOSE_FRONT_ONLY,
+                                     CPOSE_GP3P_PEP14 | CPOSE_GP3P_POLISH, CPOSE_GP3P_OCTIC | CPOSE_FRONT_ONLY};
+    for (int f = 0; f < 6; ++f) {
+        cpose_pose P[8];
+        int r = cpose_gp3p_rays(pw, o, d, flags[f], P);
+        ck_assert_msg(r == CPOSE_ERR_DEGENERATE, "flags %u: status %d (%s)", flags[f], r, cpose_status_str(r));
+    }
+}
+END_TEST
+
 /* cpose_eig on an O(1) matrix with entries of 1e-300 and subnormals (fuzz_linalg, entry eig,
  * regressions/linalg/eig-tiny-entries-*): the negligible entries steered the balancing to scalings
  * of 2^+-500 and the eigenvector of lambda = pi came back with residual 0.13 |A| (linalg.h promises
@@ -429,6 +453,7 @@ int main(void)
     tcase_add_test(tc, test_gp3p_pep14_singular_status);
     tcase_add_test(tc, test_gp3p_overflowing_moment);
     tcase_add_test(tc, test_gp3p_nearly_parallel_far_lines);
+    tcase_add_test(tc, test_gp3p_pep14_overflowing_quadrics);
     tcase_add_test(tc, test_eig_tiny_entries);
     tcase_add_test(tc, test_eig_structured_deflation);
     suite_add_tcase(s, tc);
