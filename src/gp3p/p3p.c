@@ -404,6 +404,20 @@ static int frame_ok(const double b[6])
     return fabs(n0 - 1.0) <= 1e-10 && fabs(n2 - 1.0) <= 1e-10 && fabs(o02) <= 1e-10;
 }
 
+/* The evaluated validation of a candidate pose that the a-priori bound did not settle: the camera
+ * frame (rows 0 and 2 in b02) orthonormal and points Xa, Xb on their bearings fa, fb (the third, the
+ * anchor, is on its bearing by construction); the callers test the world frame (once per call) and
+ * drop a t that overflowed first. (Off the hot path; shared by the three candidate loops at a cost
+ * of 2-4 instructions per call in their register allocation.) */
+static int pose_tested(const double R[9], const double t[3], const double *Xa, const double *fa, const double *Xb,
+                       const double *fb, const double b02[6])
+{
+    const double tn = MAXD(fabs(t[0]), MAXD(fabs(t[1]), fabs(t[2])));
+    const double xa = MAXD(fabs(Xa[0]), MAXD(fabs(Xa[1]), fabs(Xa[2])));
+    const double xb = MAXD(fabs(Xb[0]), MAXD(fabs(Xb[1]), fabs(Xb[2])));
+    return frame_ok(b02) && on_bearing(R, t, Xa, fa, xa + tn) && on_bearing(R, t, Xb, fb, xb + tn);
+}
+
 static int p3p_core(const double points_world[9], const double bearings[9], cpose_pose poses[4], int relabel)
 {
     const double *X = points_world;
@@ -892,11 +906,7 @@ candidates:
                     wok = frame_ok(bw02);
                 }
                 const double b02[6] = {b0x, b0y, b0z, b2x, b2y, b2z};
-                const double tn = MAXD(fabs(t0), MAXD(fabs(t1), fabs(t2)));
-                const double *Xa = X + 3 * va, *Xb = X + 3 * vb;
-                const double xa = MAXD(fabs(Xa[0]), MAXD(fabs(Xa[1]), fabs(Xa[2])));
-                const double xb = MAXD(fabs(Xb[0]), MAXD(fabs(Xb[1]), fabs(Xb[2])));
-                if (!(wok && frame_ok(b02) && on_bearing(R, t, Xa, fa, xa + tn) && on_bearing(R, t, Xb, fb, xb + tn)))
+                if (!(wok && pose_tested(R, t, X + 3 * va, fa, X + 3 * vb, fb, b02)))
                     continue;
             }
             count++;
@@ -947,9 +957,7 @@ candidates:
                         const double bw02[6] = {bw[0][0], bw[0][1], bw[0][2], bw[2][0], bw[2][1], bw[2][2]};
                         wok = frame_ok(bw02);
                     }
-                    const double tn = MAXD(fabs(tz[0]), MAXD(fabs(tz[1]), fabs(tz[2])));
-                    if (!(wok && frame_ok(b02) && on_bearing(Rz, tz, X + 3 * ko[0], f[ko[0]], xn[ko[0]] + tn) &&
-                          on_bearing(Rz, tz, X + 3 * ko[1], f[ko[1]], xn[ko[1]] + tn)))
+                    if (!(wok && pose_tested(Rz, tz, X + 3 * ko[0], f[ko[0]], X + 3 * ko[1], f[ko[1]], b02)))
                         continue;
                 }
             }
@@ -1287,11 +1295,7 @@ static int p3p_fast(const double X[9], const double bearings[9], cpose_pose pose
                 wok = frame_ok(bw02);
             }
             const double b02[6] = {b0x, b0y, b0z, b2x, b2y, b2z};
-            const double tn = MAXD(fabs(t0), MAXD(fabs(t1), fabs(t2)));
-            const double *Xa = X + 3 * p1, *Xb = X + 3 * p2;
-            const double xa = MAXD(fabs(Xa[0]), MAXD(fabs(Xa[1]), fabs(Xa[2])));
-            const double xb = MAXD(fabs(Xb[0]), MAXD(fabs(Xb[1]), fabs(Xb[2])));
-            if (!(wok && frame_ok(b02) && on_bearing(R, t, Xa, f[1], xa + tn) && on_bearing(R, t, Xb, f[2], xb + tn)))
+            if (!(wok && pose_tested(R, t, X + 3 * p1, f[1], X + 3 * p2, f[2], b02)))
                 continue;
         }
         count++;
