@@ -33,26 +33,24 @@ endforeach()
 # P3P suites run against a core compiled that way (one executable each, core sources included, so
 # that no symbol clashes with libcpose), and gp3p_digest must print the same digest of every output
 # bit in both forms.
-set(CPOSE_PORTABLE_SUITES test_gp3p test_p3p)
-foreach(name ${CPOSE_PORTABLE_SUITES})
-  add_executable(portable_${name} ${CMAKE_CURRENT_SOURCE_DIR}/c/${name}.c ${CMAKE_CURRENT_SOURCE_DIR}/c/testutil.c
-                 ${CPOSE_SOURCES})
-  target_compile_definitions(portable_${name} PRIVATE CPOSE__GP3P_NO_VEC)
-  target_compile_options(portable_${name} PRIVATE ${CPOSE_WARNINGS} -fno-math-errno)
-  target_include_directories(portable_${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
+# A test executable with its own copy of the core built in the portable form.
+function(cpose_portable_executable name)
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/c/testutil.c ${CPOSE_SOURCES})
+  target_compile_definitions(${name} PRIVATE CPOSE__GP3P_NO_VEC)
+  target_compile_options(${name} PRIVATE ${CPOSE_WARNINGS} -fno-math-errno)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
                              ${CMAKE_CURRENT_SOURCE_DIR}/c)
-  target_link_libraries(portable_${name} PRIVATE PkgConfig::CHECK Threads::Threads ${CPOSE_LIBM})
+  target_link_libraries(${name} PRIVATE PkgConfig::CHECK Threads::Threads ${CPOSE_LIBM})
+endfunction()
+foreach(name test_gp3p test_p3p)
+  cpose_portable_executable(portable_${name} ${CMAKE_CURRENT_SOURCE_DIR}/c/${name}.c)
   add_test(NAME c_portable_${name} COMMAND portable_${name})
   set_tests_properties(c_portable_${name} PROPERTIES ENVIRONMENT "CK_DEFAULT_TIMEOUT=600;CPOSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 add_executable(gp3p_digest ${CMAKE_CURRENT_SOURCE_DIR}/c/gp3p_digest.c)
 target_compile_options(gp3p_digest PRIVATE ${CPOSE_WARNINGS})
-target_link_libraries(gp3p_digest PRIVATE cpose)
-add_executable(gp3p_digest_portable ${CMAKE_CURRENT_SOURCE_DIR}/c/gp3p_digest.c ${CPOSE_SOURCES})
-target_compile_definitions(gp3p_digest_portable PRIVATE CPOSE__GP3P_NO_VEC)
-target_compile_options(gp3p_digest_portable PRIVATE ${CPOSE_WARNINGS} -fno-math-errno)
-target_include_directories(gp3p_digest_portable PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(gp3p_digest_portable PRIVATE ${CPOSE_LIBM})
+target_link_libraries(gp3p_digest PRIVATE cpose_testutil)
+cpose_portable_executable(gp3p_digest_portable ${CMAKE_CURRENT_SOURCE_DIR}/c/gp3p_digest.c)
 add_test(NAME gp3p_portable_identical
   COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:gp3p_digest> -DB=$<TARGET_FILE:gp3p_digest_portable>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)

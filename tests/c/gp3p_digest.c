@@ -5,36 +5,10 @@
  * ways and fails when the two printed digests differ (tests/CMakeLists.txt, gp3p_portable_identical).
  * Instances: generic generalized cameras, central ones, a small rig with far points, nearly parallel
  * rays, and noisy data (so that poses are dropped by the validation and the polish runs). */
-#include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
-#include "cpose/cpose.h"
-
-static uint64_t mix(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-static double unif(uint64_t *s) { return (double)(mix(s) >> 11) * 0x1.0p-53; }
-static double range(uint64_t *s, double lo, double hi) { return lo + (hi - lo) * unif(s); }
-
-static void rotation(uint64_t *s, double R[9])
-{
-    double q[4], n = 0;
-    for (int i = 0; i < 4; ++i) q[i] = range(s, -1, 1), n += q[i] * q[i];
-    n = sqrt(n);
-    for (int i = 0; i < 4; ++i) q[i] /= n;
-    const double w = q[0], x = q[1], y = q[2], z = q[3];
-    const double M[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                         2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                         2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)};
-    memcpy(R, M, sizeof M);
-}
+#include "testutil.h"
 
 typedef struct {
     uint64_t h;
@@ -56,25 +30,26 @@ static void feed_result(digest *d, int r, const cpose_pose *P)
 int main(int argc, char **argv)
 {
     long n = argc > 1 ? strtol(argv[1], NULL, 10) : 20000;
-    uint64_t s = 20261212;
+    tu_rng g;
+    tu_seed(&g, 20261212);
     digest d = {0xcbf29ce484222325ULL, 0, 0};
     static const unsigned flags[4] = {0u, CPOSE_FRONT_ONLY, CPOSE_GP3P_POLISH, CPOSE_FRONT_ONLY | CPOSE_GP3P_POLISH};
     for (long it = 0; it < n; ++it) {
         const int kind = (int)(it % 5); /* 0 generic, 1 central, 2 far points, 3 nearly parallel, 4 noisy */
         double R[9], t[3], pw[9], o[9], dir[9], m[9];
-        rotation(&s, R);
-        for (int k = 0; k < 3; ++k) t[k] = range(&s, -1, 1);
+        tu_rotation(&g, R);
+        for (int k = 0; k < 3; ++k) t[k] = tu_range(&g, -1, 1);
         const double rig = kind == 1 ? 0.0 : kind == 2 ? 0.05 : 1.0, depth = kind == 2 ? 200.0 : 6.0;
         for (int i = 0; i < 3; ++i) {
             double pc[3];
-            for (int k = 0; k < 3; ++k) o[3 * i + k] = rig * range(&s, -1, 1);
+            for (int k = 0; k < 3; ++k) o[3 * i + k] = rig * tu_range(&g, -1, 1);
             if (kind == 3) /* three points in a narrow cone around one direction */
-                pc[0] = range(&s, -1e-4, 1e-4) * depth, pc[1] = range(&s, -1e-4, 1e-4) * depth, pc[2] = depth;
+                pc[0] = tu_range(&g, -1e-4, 1e-4) * depth, pc[1] = tu_range(&g, -1e-4, 1e-4) * depth, pc[2] = depth;
             else
-                pc[0] = range(&s, -2, 2), pc[1] = range(&s, -2, 2), pc[2] = range(&s, 0.5 * depth, 1.5 * depth);
+                pc[0] = tu_range(&g, -2, 2), pc[1] = tu_range(&g, -2, 2), pc[2] = tu_range(&g, 0.5 * depth, 1.5 * depth);
             for (int k = 0; k < 3; ++k) dir[3 * i + k] = pc[k] - o[3 * i + k];
             if (kind == 4)
-                for (int k = 0; k < 3; ++k) dir[3 * i + k] += range(&s, -0.05, 0.05);
+                for (int k = 0; k < 3; ++k) dir[3 * i + k] += tu_range(&g, -0.05, 0.05);
             /* world point: p_w = R^T (p_c - t) */
             for (int k = 0; k < 3; ++k)
                 pw[3 * i + k] = R[k] * (pc[0] - t[0]) + R[3 + k] * (pc[1] - t[1]) + R[6 + k] * (pc[2] - t[2]);
