@@ -42,6 +42,26 @@ static void make_instance(tu_rng *g, int central, inst *I)
     }
 }
 
+/* Moves the third camera point near the line of the first two, p3 = p1 + 0.37 (p2 - p1) + noise N(0, 1)
+ * per coordinate, and rebuilds its line (same direction, reference point u in [0, 100] behind) and
+ * world point: nearly collinear points for the tests of that degeneracy. */
+static void third_point_near_line(tu_rng *g, double noise, inst *I)
+{
+    double pc[9];
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k)
+            pc[3 * i + k] = I->R[3 * k] * I->pw[3 * i] + I->R[3 * k + 1] * I->pw[3 * i + 1] + I->R[3 * k + 2] * I->pw[3 * i + 2] + I->t[k];
+    for (int k = 0; k < 3; ++k) pc[6 + k] = pc[k] + 0.37 * (pc[3 + k] - pc[k]) + noise * tu_normal(g);
+    const double u = tu_range(g, 0, 100);
+    for (int k = 0; k < 3; ++k) I->x[6 + k] = pc[6 + k] - u * I->d[6 + k];
+    cpose_vec3_cross(I->x + 6, I->d + 6, I->m + 6);
+    for (int k = 0; k < 3; ++k) {
+        double s = 0.0;
+        for (int j = 0; j < 3; ++j) s += I->R[3 * j + k] * (pc[6 + j] - I->t[j]);
+        I->pw[6 + k] = s;
+    }
+}
+
 /* Independent check of a pose: incidence distance / (500 + |p_c|) and rotation property. */
 static double pose_incidence(const inst *I, const cpose_pose *P)
 {
@@ -777,19 +797,7 @@ START_TEST(test_nearly_collinear)
         inst I;
         make_instance(&g, 0, &I);
         /* rebuild camera points: p3 = p1 + 0.37 (p2 - p1) + 1e-4 * 500 * noise */
-        double pc[9];
-        for (int i = 0; i < 3; ++i)
-            for (int k = 0; k < 3; ++k)
-                pc[3 * i + k] = I.R[3 * k] * I.pw[3 * i] + I.R[3 * k + 1] * I.pw[3 * i + 1] + I.R[3 * k + 2] * I.pw[3 * i + 2] + I.t[k];
-        for (int k = 0; k < 3; ++k) pc[6 + k] = pc[k] + 0.37 * (pc[3 + k] - pc[k]) + 0.05 * tu_normal(&g);
-        double u = tu_range(&g, 0, 100);
-        for (int k = 0; k < 3; ++k) I.x[6 + k] = pc[6 + k] - u * I.d[6 + k];
-        cpose_vec3_cross(I.x + 6, I.d + 6, I.m + 6);
-        for (int k = 0; k < 3; ++k) {
-            double s = 0.0;
-            for (int j = 0; j < 3; ++j) s += I.R[3 * j + k] * (pc[6 + j] - I.t[j]);
-            I.pw[6 + k] = s;
-        }
+        third_point_near_line(&g, 0.05, &I);
         cpose_pose P[8];
         int n = cpose_gp3p(I.pw, I.d, I.m, P);
         ck_assert_int_ge(n, 0);
@@ -961,20 +969,7 @@ START_TEST(test_incidence_bound)
             double sc = 500.0;
             if (fam == 2 || fam == 3) { /* third point 1e-4 / 1e-6 of the spread off the line p1 p2 */
                 const double off = fam == 2 ? 1e-4 : 1e-6;
-                double pc[9];
-                for (int i = 0; i < 3; ++i)
-                    for (int k = 0; k < 3; ++k)
-                        pc[3 * i + k] = I.R[3 * k] * I.pw[3 * i] + I.R[3 * k + 1] * I.pw[3 * i + 1] +
-                                        I.R[3 * k + 2] * I.pw[3 * i + 2] + I.t[k];
-                for (int k = 0; k < 3; ++k) pc[6 + k] = pc[k] + 0.37 * (pc[3 + k] - pc[k]) + off * 500.0 * tu_normal(&g);
-                const double u = tu_range(&g, 0, 100);
-                for (int k = 0; k < 3; ++k) I.x[6 + k] = pc[6 + k] - u * I.d[6 + k];
-                cpose_vec3_cross(I.x + 6, I.d + 6, I.m + 6);
-                for (int k = 0; k < 3; ++k) {
-                    double s = 0.0;
-                    for (int j = 0; j < 3; ++j) s += I.R[3 * j + k] * (pc[6 + j] - I.t[j]);
-                    I.pw[6 + k] = s;
-                }
+                third_point_near_line(&g, off * 500.0, &I);
             } else if (fam == 4 || fam == 5) { /* rig of size 50, points at depth 1500 / 3000 (6-14 s) */
                 const double D = fam == 4 ? 1500.0 : 3000.0;
                 for (int i = 0; i < 3; ++i) {
